@@ -1,0 +1,172 @@
+"""B-rep -> tagged surface (the piecewise smooth complex the native mesher reads).
+
+One BRepMesh run over the whole solid discretizes each B-rep edge once and reuses that polygon in
+both adjacent faces, so the welded triangulation is watertight by construction. Triangles come
+out face by face in FreeCAD's face order, which gives the patch tags; the borders of each face's
+own triangulation give the crease segments, which are matched to the face's B-rep edges.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+import FreeCAD
+
+from ..core.errors import InvalidGeometryError
+from ..core.medit import MeditMesh
+from .inventory import distance_to_edge, edge_parameter
+
+
+@dataclass
+class TaggedSurface:
+    points: np.ndarray  # (n, 3)
+    triangles: np.ndarray  # (m, 3) outward oriented
+    patch_ids: np.ndarray  # (m,) B-rep face numbers
+    crease_segments: np.ndarray  # (k, 2)
+    crease_ids: np.ndarray  # (k,) B-rep edge numbers
+    corner_vertices: np.ndarray  # mesh vertex of each B-rep vertex
+    corner_ids: np.ndarray  # B-rep vertex numbers
+    deflection: float
+
+    def to_medit(self):
+        vertex_refs = np.zeros(len(self.points), dtype=np.int64)
+        vertex_refs[self.corner_vertices] = self.corner_ids
+        return MeditMesh(
+            vertices=self.points, vertex_refs=vertex_refs,
+            triangles=self.triangles, triangle_refs=self.patch_ids,
+            edges=self.crease_segments, edge_refs=self.crease_ids,
+            corners=self.corner_vertices,
+        )
+
+
+def tessellation_deflection(max_size, diagonal):
+    """Linear deflection small against the element size, bounded to keep the PSC affordable."""
+    return float(np.clip(max_size / 25.0, diagonal * 2e-5, diagonal / 100.0))
+
+
+def tessellate(inventory, max_size):
+    deflection = tessellation_deflection(max_size, inventory.diagonal)
+    solid = inventory.solids[0]
+    raw_points, raw_triangles = solid.tessellate(deflection)
+    points = np.array([[p.x, p.y, p.z] for p in raw_points], dtype=float)
+    triangles = np.array(raw_triangles, dtype=np.int64).reshape(-1, 3)
+    patch_ids = np.empty(len(triangles), dtype=np.int64)
+    crease_of_segment = {}
+    first_triangle = 0
+    for face_number, face in enumerate(inventory.faces, start=1):
+        local_points, local_triangles = face.tessellate(deflection)
+        count = len(local_triangles)
+        face_triangles = triangles[first_triangle:first_triangle + count]
+        if len(face_triangles) != count:
+            raise InvalidGeometryError(f"Face{face_number} could not be tessellated consistently")
+        patch_ids[first_triangle:first_triangle + count] = face_number
+        local_to_global = _local_to_global(local_triangles, face_triangles, len(local_points))
+        tagged = [(segment, _crease_of(segment, points, inventory, face_number, deflection))
+                  for segment in _border_segments(local_triangles, local_to_global)]
+        tagged += _seam_segments(face_number, face_triangles, points, inventory)
+        for segment, crease in tagged:
+            if crease_of_segment.setdefault(segment, crease) != crease:
+                raise InvalidGeometryError(
+                    f"a border segment of Face{face_number} lies on both Edge"
+                    f"{crease_of_segment[segment]} and Edge{crease}"
+                )
+        first_triangle += count
+    if first_triangle != len(triangles):
+        raise InvalidGeometryError("the tessellation of the solid does not match its faces")
+    keep = triangles[:, 0] != triangles[:, 1]
+    keep &= (triangles[:, 1] != triangles[:, 2]) & (triangles[:, 2] != triangles[:, 0])
+    corner_vertices, corner_ids = _corners(points, inventory, deflection)
+    segments = np.array(sorted(crease_of_segment), dtype=np.int64).reshape(-1, 2)
+    return TaggedSurface(
+        points=points,
+        triangles=triangles[keep],
+        patch_ids=patch_ids[keep],
+        crease_segments=segments,
+        crease_ids=np.array([crease_of_segment[tuple(s)] for s in segments], dtype=np.int64),
+        corner_vertices=corner_vertices,
+        corner_ids=corner_ids,
+        deflection=deflection,
+    )
+
+
+def _local_to_global(local_triangles, face_triangles, local_count):
+    mapping = np.full(local_count, -1, dtype=np.int64)
+    local = np.array(local_triangles, dtype=np.int64).reshape(-1, 3)
+    mapping[local.ravel()] = face_triangles.ravel()
+    return mapping
+
+
+def _border_segments(local_triangles, local_to_global):
+    """Global vertex pairs of the edges used by one triangle of the face's own triangulation."""
+    uses = {}
+    for a, b, c in local_triangles:
+        for u, v in ((a, b), (b, c), (c, a)):
+            key = (min(u, v), max(u, v))
+            uses[key] = uses.get(key, 0) + 1
+    segments = set()
+    for (u, v), count in uses.items():
+        g, h = int(local_to_global[u]), int(local_to_global[v])
+        if count == 1 and g != h:  # g == h on degenerate edges (sphere poles, cone apex)
+            segments.add((min(g, h), max(g, h)))
+    return segments
+
+
+def _seam_segments(face_number, face_triangles, points, inventory):
+    """Segments on the seams of a periodic face: inside the face's triangulation, not on its border."""
+    face = inventory.face(face_number)
+    tolerance = 1e-6 * inventory.diagonal
+    tagged = []
+    for edge_number in inventory.face_edges[face_number]:
+        edge = inventory.edge(edge_number)
+        if edge.Degenerated or not edge.isSeam(face):
+            continue
+        on_seam = [(edge_parameter(edge, FreeCAD.Vector(*points[v])), int(v))
+                   for v in np.unique(face_triangles)
+                   if distance_to_edge(edge, FreeCAD.Vector(*points[v])) <= tolerance]
+        chain = [v for _, v in sorted(on_seam)]
+        mesh_edges = {tuple(sorted(pair)) for t in face_triangles for pair in
+                      ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))}
+        for a, b in zip(chain, chain[1:]):
+            segment = (min(a, b), max(a, b))
+            if segment not in mesh_edges:
+                raise InvalidGeometryError(
+                    f"the seam Edge{edge_number} of Face{face_number} is not followed by the tessellation"
+                )
+            tagged.append((segment, edge_number))
+    return tagged
+
+
+def _crease_of(segment, points, inventory, face_number, deflection):
+    """The B-rep edge of the face on which the segment lies: both ends on it, chord within deflection."""
+    ends = [FreeCAD.Vector(*points[i]) for i in segment]
+    middle = (ends[0] + ends[1]) * 0.5
+    best, best_score = None, None
+    for edge_number in inventory.face_edges[face_number]:
+        edge = inventory.edge(edge_number)
+        if edge.Degenerated:
+            continue
+        end_distance = max(distance_to_edge(edge, p) for p in ends)
+        score = end_distance + distance_to_edge(edge, middle)
+        if end_distance <= deflection and (best_score is None or score < best_score):
+            best, best_score = edge_number, score
+    if best is None:
+        raise InvalidGeometryError(
+            f"a border segment of Face{face_number} near ({middle.x:g}, {middle.y:g}, {middle.z:g}) "
+            f"lies on none of its edges; the face may be broken (Part > Check geometry)"
+        )
+    return best
+
+
+def _corners(points, inventory, deflection):
+    corner_vertices, corner_ids = [], []
+    for number, vertex in enumerate(inventory.vertices, start=1):
+        point = np.array([vertex.X, vertex.Y, vertex.Z])
+        distances = np.linalg.norm(points - point, axis=1)
+        nearest = int(distances.argmin())
+        if distances[nearest] > deflection:
+            raise InvalidGeometryError(
+                f"Vertex{number} at ({point[0]:g}, {point[1]:g}, {point[2]:g}) is not on the "
+                f"tessellation (nearest point {distances[nearest]:g} away)"
+            )
+        corner_vertices.append(nearest)
+        corner_ids.append(number)
+    return np.array(corner_vertices, dtype=np.int64), np.array(corner_ids, dtype=np.int64)

@@ -1,0 +1,178 @@
+"""Runs the native mesher executable as a subprocess (crash isolation, cancel = kill).
+
+The protocol is in native/README.md: PROGRESS lines and one STATS line on stdout, one
+`ERROR <kind>: <message>` line on stderr, and an exit code saying whose fault a failure is.
+"""
+import json
+import os
+import queue
+import resource
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+from .errors import (
+    InvalidGeometryError,
+    InvalidParameterError,
+    MesherCrashedError,
+    MesherExecutableError,
+    MeshingCancelledError,
+    MeshingLimitError,
+)
+
+EXECUTABLE_NAME = "fcm-tet"
+EXCHANGE_VERSION = "exchange=1"
+EXECUTABLE_ENVIRONMENT_VARIABLE = "FREECAD_MESHER_EXECUTABLE"
+_REPOSITORY = Path(__file__).resolve().parents[2]
+_POLL_SECONDS = 0.05
+
+_EXIT_ERRORS = {
+    2: InvalidGeometryError,
+    3: InvalidParameterError,
+    4: MeshingLimitError,
+}
+
+
+def find_executable(explicit_path=None):
+    """The mesher executable: an explicit path, $FREECAD_MESHER_EXECUTABLE, or the build tree."""
+    candidate = explicit_path or os.environ.get(EXECUTABLE_ENVIRONMENT_VARIABLE)
+    path = Path(candidate) if candidate else _REPOSITORY / "native" / "build" / EXECUTABLE_NAME
+    if not path.is_file():
+        raise MesherExecutableError(
+            f"the mesher executable {path} does not exist; build it with "
+            f"`cmake -S native -B native/build && cmake --build native/build` in {_REPOSITORY} "
+            f"or set {EXECUTABLE_ENVIRONMENT_VARIABLE}"
+        )
+    if not os.access(path, os.X_OK):
+        raise MesherExecutableError(f"the mesher executable {path} is not executable (chmod +x it)")
+    try:
+        banner = subprocess.run(
+            [str(path), "--version"], capture_output=True, text=True, timeout=30
+        ).stdout.strip()
+    except (OSError, subprocess.TimeoutExpired) as error:
+        raise MesherExecutableError(f"the mesher executable {path} does not run: {error}") from None
+    if not banner.startswith(EXECUTABLE_NAME) or EXCHANGE_VERSION not in banner.split():
+        raise MesherExecutableError(
+            f"{path} is not a compatible mesher (its --version says {banner!r}, expected "
+            f"'{EXECUTABLE_NAME} <version> {EXCHANGE_VERSION}'); rebuild native/"
+        )
+    return path
+
+
+def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
+               time_limit_s=None, memory_limit_mb=None):
+    """Run the mesher with `arguments`; return its STATS dict or raise a MeshingError.
+
+    progress(phase, done, total, text) is called for each progress line; should_cancel() is
+    polled and, when true, the process is killed at once.
+    """
+    path = find_executable(executable)
+    process = subprocess.Popen(
+        [str(path), *map(str, arguments)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        stdin=subprocess.DEVNULL,
+        text=True,
+        preexec_fn=_limit_memory(memory_limit_mb),
+        start_new_session=True,  # a kill reaches the mesher and nothing else
+    )
+    lines = queue.Queue()
+    stderr_lines = []
+    readers = [
+        threading.Thread(target=_pump, args=(process.stdout, lines.put), daemon=True),
+        threading.Thread(target=_pump, args=(process.stderr, stderr_lines.append), daemon=True),
+    ]
+    for reader in readers:
+        reader.start()
+    started = time.monotonic()
+    stats = None
+    try:
+        while True:
+            try:
+                line = lines.get(timeout=_POLL_SECONDS)
+            except queue.Empty:
+                line = None
+            if line is not None:
+                stats = _handle_line(line, progress) or stats
+            elif process.poll() is not None and not readers[0].is_alive():
+                break
+            if should_cancel is not None and should_cancel():
+                _kill(process)
+                raise MeshingCancelledError("meshing was cancelled; the previous mesh is kept")
+            if time_limit_s is not None and time.monotonic() - started > time_limit_s:
+                _kill(process)
+                raise MeshingLimitError(
+                    f"the mesher did not finish within time_limit_s = {time_limit_s:g} s; "
+                    f"raise the limit or choose a larger max_size"
+                )
+    finally:
+        if process.poll() is None:
+            _kill(process)
+        for reader in readers:
+            reader.join(timeout=1.0)
+    return _result(process.returncode, stats, stderr_lines, memory_limit_mb)
+
+
+def _pump(stream, sink):
+    for line in stream:
+        sink(line.rstrip("\n"))
+
+
+def _handle_line(line, progress):
+    if line.startswith("STATS "):
+        return json.loads(line[len("STATS "):])
+    if line.startswith("PROGRESS ") and progress is not None:
+        parts = line.split(maxsplit=4)
+        if len(parts) >= 4:
+            progress(parts[1], int(parts[2]), int(parts[3]), parts[4] if len(parts) > 4 else "")
+    return None
+
+
+def _result(returncode, stats, stderr_lines, memory_limit_mb):
+    message = _error_message(stderr_lines)
+    if returncode == 0:
+        if stats is None:
+            raise MesherCrashedError("the mesher finished without reporting its statistics")
+        return stats
+    if returncode in _EXIT_ERRORS:
+        raise _EXIT_ERRORS[returncode](message or f"the mesher refused the input (exit {returncode})")
+    if memory_limit_mb is not None and ("bad_alloc" in message or returncode == -signal.SIGKILL):
+        raise MeshingLimitError(
+            f"the mesher ran out of memory under memory_limit_mb = {memory_limit_mb}; "
+            f"raise the limit or choose a larger max_size"
+        )
+    if returncode < 0:
+        name = signal.Signals(-returncode).name
+        raise MesherCrashedError(
+            f"the mesher crashed ({name}); FreeCAD and the document are unaffected. "
+            f"Please report it with the part. {message}".strip()
+        )
+    raise MesherCrashedError(message or f"the mesher failed with exit code {returncode}")
+
+
+def _error_message(stderr_lines):
+    errors = [line for line in stderr_lines if line.startswith("ERROR ")]
+    chosen = errors[-1][len("ERROR "):] if errors else "\n".join(stderr_lines[-5:])
+    kind, separator, text = chosen.partition(": ")
+    return text if separator and " " not in kind else chosen
+
+
+def _limit_memory(memory_limit_mb):
+    if memory_limit_mb is None:
+        return None
+    limit = memory_limit_mb * 1024 * 1024
+
+    def apply_limit():
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    return apply_limit
+
+
+def _kill(process):
+    try:
+        os.killpg(process.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    process.wait()

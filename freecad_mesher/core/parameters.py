@@ -1,0 +1,120 @@
+"""Meshing parameters: names, units, defaults and validation, in one place.
+
+Lengths are in the model's units (mm in FreeCAD). Every check names the parameter and the value
+it refused, so a macro author sees at once what to change.
+"""
+import math
+from dataclasses import dataclass, fields
+from typing import Optional
+
+from .errors import InvalidParameterError
+
+ELEMENT_ORDERS = ("1st", "2nd")
+
+# Volume of the regular tetrahedron of edge h is h^3 / (6 sqrt 2); Delaunay refinement with a
+# radius-edge bound of 2 lands at roughly 1.5 times the regular count (measured on boxes).
+_TETS_PER_REGULAR_TET = 1.5
+
+
+@dataclass
+class MeshParameters:
+    max_size: float
+    element_order: str = "2nd"
+    min_size: Optional[float] = None  # default: max_size / 50
+    facet_distance: Optional[float] = None  # default: max_size / 10
+    facet_radius_edge: float = 2.0
+    radius_edge_ratio: float = 2.0
+    seed: int = 0
+    max_tets: int = 5_000_000
+    time_limit_s: Optional[float] = None
+    memory_limit_mb: Optional[int] = None
+
+    def __post_init__(self):
+        self.max_size = _positive_length("max_size", self.max_size)
+        if self.element_order not in ELEMENT_ORDERS:
+            raise InvalidParameterError(
+                f"element_order must be one of {ELEMENT_ORDERS}, got {self.element_order!r}"
+            )
+        if self.min_size is None:
+            self.min_size = self.max_size / 50.0
+        self.min_size = _positive_length("min_size", self.min_size)
+        if self.min_size > self.max_size:
+            raise InvalidParameterError(
+                f"min_size ({self.min_size:g}) must not exceed max_size ({self.max_size:g})"
+            )
+        if self.facet_distance is None:
+            self.facet_distance = self.max_size / 10.0
+        self.facet_distance = _positive_length("facet_distance", self.facet_distance)
+        # Below 1 the bounds cannot be met by any triangulation and refinement would not end.
+        for name in ("facet_radius_edge", "radius_edge_ratio"):
+            value = _finite(name, getattr(self, name))
+            if value < 1.0:
+                raise InvalidParameterError(f"{name} must be at least 1.0, got {value:g}")
+            setattr(self, name, value)
+        for name in ("seed", "max_tets"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise InvalidParameterError(f"{name} must be a non-negative integer, got {value!r}")
+        if self.time_limit_s is not None:
+            self.time_limit_s = _positive_length("time_limit_s", self.time_limit_s)
+        if self.memory_limit_mb is not None and (
+            not isinstance(self.memory_limit_mb, int) or self.memory_limit_mb < 64
+        ):
+            raise InvalidParameterError(
+                f"memory_limit_mb must be an integer of at least 64, got {self.memory_limit_mb!r}"
+            )
+
+    @classmethod
+    def from_kwargs(cls, max_size, element_order="2nd", **criteria):
+        """Build from make_mesh keyword arguments, naming any argument we do not know."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(criteria) - known)
+        if unknown:
+            raise InvalidParameterError(
+                f"unknown meshing parameter(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}"
+            )
+        return cls(max_size=max_size, element_order=element_order, **criteria)
+
+    def estimated_tets(self, volume):
+        regular_tet_volume = self.max_size ** 3 / (6.0 * math.sqrt(2.0))
+        return _TETS_PER_REGULAR_TET * volume / regular_tet_volume
+
+    def check_size_for(self, volume):
+        """Refuse, before any work, a size that would ask for more tets than max_tets."""
+        estimate = self.estimated_tets(volume)
+        if estimate > self.max_tets:
+            raise InvalidParameterError(
+                f"max_size {self.max_size:g} on a volume of {volume:g} would give about "
+                f"{estimate:.3g} tetrahedra, more than max_tets = {self.max_tets}; "
+                f"choose a larger max_size or raise max_tets"
+            )
+
+    def native_arguments(self):
+        """Command-line options of the fcm-tet executable (native/README.md)."""
+        return [
+            "--max-size", repr(self.max_size),
+            "--min-size", repr(self.min_size),
+            "--facet-distance", repr(self.facet_distance),
+            "--facet-radius-edge", repr(self.facet_radius_edge),
+            "--radius-edge-ratio", repr(self.radius_edge_ratio),
+            "--seed", str(self.seed),
+            # Vertices are about a sixth of the tets in a Delaunay tet mesh; keep a margin.
+            "--max-vertices", str(max(1000, self.max_tets // 3)),
+        ]
+
+
+def _finite(name, value):
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise InvalidParameterError(f"{name} must be finite, got {value!r}")
+    return number
+
+
+def _positive_length(name, value):
+    number = _finite(name, value)
+    if number <= 0.0:
+        raise InvalidParameterError(f"{name} must be positive, got {value!r}")
+    return number

@@ -1,0 +1,40 @@
+"""Quadratic (tet10) elements: their edges, and the Jacobian check after curving.
+
+Local order is SMESH's for mid-nodes: 5=mid(1,2) 6=mid(2,3) 7=mid(3,1) 8=mid(1,4) 9=mid(2,4)
+10=mid(3,4) (0-based pairs below), applied to whatever corner order the caller passes.
+"""
+import numpy as np
+
+TET10_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
+
+# Barycentric sample points for the Jacobian sign: corners, edge midpoints, face centres, the
+# centroid and the 4-point Gauss rule CalculiX integrates C3D10 with.
+_GAUSS_A, _GAUSS_B = 0.5854101966249685, 0.1381966011250105
+_SAMPLES = np.array(
+    [np.eye(4)[i] for i in range(4)]
+    + [(np.eye(4)[i] + np.eye(4)[j]) / 2 for i, j in TET10_EDGES]
+    + [np.where(np.arange(4) == k, 0.0, 1 / 3) for k in range(4)]
+    + [np.full(4, 0.25)]
+    + [np.where(np.arange(4) == k, _GAUSS_A, _GAUSS_B) for k in range(4)]
+)
+
+
+def tet_edges(tets):
+    """Unique edges of the tets and, per tet, the index of each of its 6 edges (TET10_EDGES order)."""
+    pairs = np.concatenate([tets[:, [i, j]] for i, j in TET10_EDGES])
+    pairs.sort(axis=1)
+    edges, inverse = np.unique(pairs, axis=0, return_inverse=True)
+    return edges, inverse.reshape(len(TET10_EDGES), len(tets)).T
+
+
+def tet10_jacobians(nodes):
+    """Jacobian determinants at the sample points: (n_tets, n_samples) for nodes (n_tets, 10, 3)."""
+    determinants = np.empty((len(nodes), len(_SAMPLES)))
+    gradients_of_l = np.array([[-1.0, -1.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    for column, l in enumerate(_SAMPLES):
+        # Gradients of the 10 shape functions in the reference coordinates.
+        shape_gradients = [(4.0 * l[i] - 1.0) * gradients_of_l[i] for i in range(4)]
+        shape_gradients += [4.0 * (l[j] * gradients_of_l[i] + l[i] * gradients_of_l[j]) for i, j in TET10_EDGES]
+        jacobian = np.einsum("nak,al->nkl", nodes, np.array(shape_gradients))
+        determinants[:, column] = np.linalg.det(jacobian)
+    return determinants
