@@ -1,0 +1,27 @@
+"""Tetrahedral meshing for FreeCAD FEM: CAD part -> CalculiX-ready FemMesh.
+
+    import freecad_mesher
+    mesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=5, analysis=doc.Analysis)
+
+`make_mesh` and `remesh` need FreeCAD; the errors and `core` import in any Python.
+"""
+from .core.errors import (  # noqa: F401  (the public error types)
+    InvalidGeometryError,
+    InvalidParameterError,
+    MesherCrashedError,
+    MesherExecutableError,
+    MeshingCancelledError,
+    MeshingError,
+    MeshingLimitError,
+)
+
+__version__ = "0.1.0"
+_APP_API = ("make_mesh", "remesh")
+
+
+def __getattr__(name):
+    # Loaded on first use so that `freecad_mesher.core` stays importable without FreeCAD.
+    if name in _APP_API:
+        from .app import api
+        return getattr(api, name)
+    raise AttributeError(f"module 'freecad_mesher' has no attribute {name!r}")

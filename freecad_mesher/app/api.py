@@ -1,0 +1,135 @@
+"""The scripting API: the calls a macro, a FEM set-up script and the GUI commands all use."""
+import json
+
+import FreeCAD
+
+from ..core.errors import InvalidGeometryError, InvalidParameterError, MeshingError
+from ..core.parameters import MeshParameters
+from .femmesh_writer import build_femmesh
+from .mesh_object import create_mesh_object, is_interleaved_mesh
+from .pipeline import mesh_shape
+
+
+def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progress=None,
+              should_cancel=None, **criteria):
+    """Create a mesh object for `part_obj`, mesh it, put it in `analysis` (replacing that
+    analysis's mesh) and return it.
+
+    max_size is a length in mm, or a string or Quantity with units ("5 mm"). Further criteria:
+    min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
+    time_limit_s, memory_limit_mb (see README). On failure MeshingError is raised and the
+    document is left as it was.
+    """
+    parameters = MeshParameters.from_kwargs(
+        _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
+    shape = _shape_of(part_obj)
+    volume_mesh = mesh_shape(shape, parameters, progress=progress, should_cancel=should_cancel)
+    femmesh = build_femmesh(volume_mesh, _material_name(analysis, part_obj))
+    obj = create_mesh_object(doc)
+    try:
+        obj.Shape = part_obj
+        _store_parameters(obj, parameters)
+        _store_result(obj, femmesh, volume_mesh)
+        if analysis is not None:
+            _replace_analysis_mesh(analysis, obj)
+    except Exception:
+        doc.removeObject(obj.Name)
+        raise
+    return obj
+
+
+def remesh(mesh_obj, progress=None, should_cancel=None):
+    """Mesh again from the object's properties; on failure the previous mesh is kept."""
+    if not is_interleaved_mesh(mesh_obj):
+        raise MeshingError(f"{mesh_obj.Label} is not a mesh object of this mesher")
+    if mesh_obj.Shape is None:
+        raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
+    parameters = MeshParameters(
+        max_size=mesh_obj.MaxSize.getValueAs("mm").Value,
+        element_order=mesh_obj.ElementOrder,
+        min_size=_auto(mesh_obj.MinSize),
+        facet_distance=_auto(mesh_obj.FacetDistance),
+        facet_radius_edge=mesh_obj.FacetRadiusEdge,
+        radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
+        seed=mesh_obj.Seed,
+    )
+    volume_mesh = mesh_shape(_shape_of(mesh_obj.Shape), parameters, progress=progress,
+                             should_cancel=should_cancel)
+    analysis = _analysis_of(mesh_obj)
+    _store_result(mesh_obj, build_femmesh(volume_mesh, _material_name(analysis, mesh_obj.Shape)),
+                  volume_mesh)
+    return mesh_obj
+
+
+def _store_parameters(obj, parameters):
+    obj.MaxSize = parameters.max_size
+    obj.MinSize = parameters.min_size
+    obj.FacetDistance = parameters.facet_distance
+    obj.FacetRadiusEdge = parameters.facet_radius_edge
+    obj.RadiusEdgeRatio = parameters.radius_edge_ratio
+    obj.Seed = parameters.seed
+    obj.ElementOrder = parameters.element_order
+
+
+def _store_result(obj, femmesh, volume_mesh):
+    obj.FemMesh = femmesh
+    statistics = {"quality": volume_mesh.quality.as_dict(), "native": volume_mesh.native_stats,
+                  "nodes": len(volume_mesh.nodes), "volumes": len(volume_mesh.volumes)}
+    obj.MeshStatistics = json.dumps(statistics)
+    FreeCAD.Console.PrintMessage(
+        f"{obj.Label}: {len(volume_mesh.nodes)} nodes, {volume_mesh.quality.summary()}\n")
+
+
+def _replace_analysis_mesh(analysis, mesh_obj):
+    group = [member for member in analysis.Group if not member.isDerivedFrom("Fem::FemMeshObject")]
+    analysis.Group = group + [mesh_obj]
+
+
+def _analysis_of(obj):
+    for parent in obj.InList:
+        if parent.isDerivedFrom("Fem::FemAnalysis"):
+            return parent
+    return None
+
+
+def _material_name(analysis, part_obj):
+    """Name of the analysis's material for this part, when unambiguous (it names the volume group)."""
+    if analysis is None:
+        return None
+    materials = [m for m in analysis.Group if m.isDerivedFrom("App::MaterialObjectPython")]
+    for material in materials:
+        if any(reference[0] == part_obj for reference in getattr(material, "References", [])):
+            return material.Name
+    if len(materials) == 1 and not getattr(materials[0], "References", None):
+        return materials[0].Name
+    return None
+
+
+def _shape_of(part_obj):
+    shape = getattr(part_obj, "Shape", None)
+    if shape is None:
+        raise InvalidGeometryError(
+            f"{getattr(part_obj, 'Label', part_obj)!r} has no Shape: pass a Part object (e.g. doc.Box)")
+    return shape
+
+
+def _auto(length):
+    value = length.getValueAs("mm").Value
+    return value if value > 0 else None
+
+
+def _millimetres(name, value):
+    if isinstance(value, (str, FreeCAD.Units.Quantity)):
+        try:
+            return FreeCAD.Units.Quantity(value).getValueAs("mm").Value
+        except (ValueError, ArithmeticError) as error:
+            raise InvalidParameterError(f"{name} must be a length, got {value!r}: {error}") from None
+    return value
+
+
+_LENGTH_CRITERIA = ("min_size", "facet_distance")
+
+
+def _lengths_in_mm(criteria):
+    return {key: _millimetres(key, value) if key in _LENGTH_CRITERIA else value
+            for key, value in criteria.items()}
