@@ -9,7 +9,7 @@ FORBIDDEN = {
     "core": {"FreeCAD", "FreeCADGui", "PySide", "Part", "Fem", "MeshPart", "freecad_mesher.app",
              "freecad_mesher.gui"},
     "app": {"FreeCADGui", "PySide", "freecad_mesher.gui"},
-    "gui": {"freecad_mesher.native"},
+    "gui": {"freecad_mesher.core.native_runner"},
 }
 
 
