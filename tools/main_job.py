@@ -67,9 +67,13 @@ def main():
     for constraint in (fixed, pressure):
         faces = constraint.References[0][1]
         found = sum(len(femmesh.getNodesByFace(bracket.Shape.getElement(f))) for f in faces)
-        expected = sum(len(femmesh.getGroupElements(g)) for g in femmesh.Groups
-                       if femmesh.getGroupName(g) in faces and femmesh.getGroupElementType(g) == "Node")
-        print(f"{constraint.Name}: FreeCAD finds {found} of the {expected} nodes on {', '.join(faces)}")
+        groups = [g for g in femmesh.Groups if femmesh.getGroupName(g) in faces]
+        expected = sum(len(femmesh.getGroupElements(g)) for g in groups
+                       if femmesh.getGroupElementType(g) == "Node")
+        facets = sum(len(femmesh.getGroupElements(g)) for g in groups
+                     if femmesh.getGroupElementType(g) == "Face")
+        print(f"{constraint.Name}: FreeCAD finds {found} of the {expected} nodes on "
+              f"{', '.join(faces)} ({facets} boundary facets)")
 
     result = run_static_analysis(analysis, os.path.join("/tmp", "freecad_mesher_main_job"))
     print(f"CalculiX: max displacement {max(result.DisplacementLengths):.6f} mm, "
