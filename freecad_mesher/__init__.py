@@ -16,7 +16,7 @@ from .core.errors import (  # noqa: F401  (the public error types)
 )
 
 __version__ = "0.1.0"
-_APP_API = ("make_mesh", "remesh")
+_APP_API = ("make_mesh", "remesh", "compute_mesh", "store_mesh", "parameters_of")
 
 
 def __getattr__(name):

@@ -34,7 +34,9 @@ echo "built native/build/fcm-tet ($(native/build/fcm-tet --version))"
 # FreeCAD loads add-ons from its user Mod folder (0.20 and 1.0 on Linux: ~/.local/share/FreeCAD/Mod).
 mod_folder="${HOME}/.local/share/FreeCAD/Mod"
 mkdir -p "$mod_folder"
-if [[ ! -e "$mod_folder/freecad_mesher" ]]; then
-  ln -s "$PWD" "$mod_folder/freecad_mesher"
+if [[ -L "$mod_folder/freecad_mesher" || ! -e "$mod_folder/freecad_mesher" ]]; then
+  ln -sfn "$PWD" "$mod_folder/freecad_mesher"
   echo "linked the add-on into $mod_folder"
+else
+  echo "note: $mod_folder/freecad_mesher is a real folder (a copy?); left as it is"
 fi

@@ -39,12 +39,20 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
 
 
 def remesh(mesh_obj, progress=None, should_cancel=None):
-    """Mesh again from the object's properties; on failure the previous mesh is kept."""
+    """Mesh again from the object's properties; on failure the previous mesh is kept.
+
+    The two halves are public for callers that mesh in a worker thread (the task panel):
+    compute_mesh touches no document, store_mesh must run in FreeCAD's main thread.
+    """
+    store_mesh(mesh_obj, compute_mesh(mesh_obj, progress, should_cancel))
+    return mesh_obj
+
+
+def parameters_of(mesh_obj):
+    """The MeshParameters the object's properties describe (validated)."""
     if not is_interleaved_mesh(mesh_obj):
         raise MeshingError(f"{mesh_obj.Label} is not a mesh object of this mesher")
-    if mesh_obj.Shape is None:
-        raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
-    parameters = MeshParameters(
+    return MeshParameters(
         max_size=mesh_obj.MaxSize.getValueAs("mm").Value,
         element_order=mesh_obj.ElementOrder,
         min_size=_auto(mesh_obj.MinSize),
@@ -53,12 +61,22 @@ def remesh(mesh_obj, progress=None, should_cancel=None):
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
     )
-    volume_mesh = mesh_shape(_shape_of(mesh_obj.Shape), parameters, progress=progress,
-                             should_cancel=should_cancel)
+
+
+def compute_mesh(mesh_obj, progress=None, should_cancel=None):
+    """Run the whole meshing path for the object's Shape and properties; returns a VolumeMesh."""
+    parameters = parameters_of(mesh_obj)
+    if mesh_obj.Shape is None:
+        raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
+    return mesh_shape(_shape_of(mesh_obj.Shape), parameters, progress=progress,
+                      should_cancel=should_cancel)
+
+
+def store_mesh(mesh_obj, volume_mesh):
+    """Write a computed VolumeMesh into the object (FemMesh, groups, statistics)."""
     analysis = _analysis_of(mesh_obj)
-    _store_result(mesh_obj, build_femmesh(volume_mesh, _material_name(analysis, mesh_obj.Shape)),
-                  volume_mesh)
-    return mesh_obj
+    femmesh = build_femmesh(volume_mesh, _material_name(analysis, mesh_obj.Shape))
+    _store_result(mesh_obj, femmesh, volume_mesh)
 
 
 def _store_parameters(obj, parameters):
