@@ -1,0 +1,31 @@
+#pragma once
+// MEDIT .mesh exchange data as flat arrays, 0-based in memory (1-based in the file).
+#include <string>
+#include <vector>
+
+namespace fcm {
+
+struct MeditMesh {
+  std::vector<double> points;      // x y z per vertex
+  std::vector<int> point_refs;     // one per vertex (B-rep vertex index for corners, 0 otherwise)
+  std::vector<int> triangles;      // 3 vertex indices per triangle
+  std::vector<int> triangle_refs;  // patch id (B-rep face index)
+  std::vector<int> edges;          // 2 vertex indices per edge
+  std::vector<int> edge_refs;      // crease id (B-rep edge index)
+  std::vector<int> tetrahedra;     // 4 vertex indices per tetrahedron
+  std::vector<int> tetrahedron_refs;
+  std::vector<int> corners;        // vertex indices
+
+  std::size_t vertex_count() const { return point_refs.size(); }
+  std::size_t triangle_count() const { return triangle_refs.size(); }
+  std::size_t edge_count() const { return edge_refs.size(); }
+  std::size_t tetrahedron_count() const { return tetrahedron_refs.size(); }
+};
+
+// Throws InputError(file) naming the line and section at fault: truncated data, bad counts,
+// non-finite coordinates, indices out of range, unknown sections.
+MeditMesh read_medit(const std::string& path);
+// Throws InputError(file) when the file cannot be written.
+void write_medit(const std::string& path, const MeditMesh& mesh);
+
+}  // namespace fcm

@@ -1,0 +1,59 @@
+#pragma once
+// Public entry points of the tetrahedral mesher: standard types only.
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fcm/input_error.h"
+#include "fcm/medit_mesh.h"
+
+namespace fcm {
+
+struct MeshParameters {
+  double max_size = 0;           // required, > 0
+  double min_size = 0;           // 0 = max_size / 50
+  double facet_distance = 0;     // 0 = max_size / 10
+  double facet_radius_edge = 2.0;
+  double radius_edge_ratio = 2.0;
+  unsigned seed = 0;
+  long max_vertices = 5000000;
+};
+
+// Fills the defaults (0 = derived from max_size) and throws InputError(parameter) on bad values.
+MeshParameters resolve_parameters(const MeshParameters& requested);
+
+enum class MeshStatus { success, limit_reached };
+
+// Ordered name/value pairs, printed as the STATS json object.
+class Statistics {
+ public:
+  void set(const std::string& name, double value);
+  void add(const std::string& name, double value);
+  double get(const std::string& name) const;
+  const std::vector<std::pair<std::string, double>>& entries() const { return entries_; }
+
+ private:
+  std::vector<std::pair<std::string, double>> entries_;
+};
+
+// phase, done, total, free text
+using ProgressCallback = std::function<void(const std::string&, long, long, const std::string&)>;
+
+struct MeshResult {
+  MeditMesh volume;
+  MeshStatus status = MeshStatus::success;
+  Statistics statistics;
+};
+
+// PSC checks only; throws InputError(geometry) naming the faces (Face3) or edges (Edge5) at fault.
+void validate_psc(const MeditMesh& surface);
+
+// Validates, then meshes the enclosed volume.
+MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParameters& parameters,
+                                     const ProgressCallback& progress);
+
+// Dihedral angle and radius-ratio statistics of the tetrahedra of `mesh` (degrees).
+void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics);
+
+}  // namespace fcm

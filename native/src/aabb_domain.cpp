@@ -1,0 +1,92 @@
+#include "aabb_domain.h"
+
+#include <algorithm>
+
+namespace fcm {
+
+AabbDomain::AabbDomain(const Psc& psc) : psc_(psc), surface_(make_surface_mesh(psc)) {
+  for (const CreaseChain& chain : psc.creases)
+    for (std::size_t i = 1; i < chain.vertices.size(); ++i)
+    {
+      crease_segments_.emplace_back(psc.points[chain.vertices[i - 1]], psc.points[chain.vertices[i]]);
+      crease_segment_ids_.push_back(chain.crease_id);
+    }
+  triangle_tree_.insert(psc.triangles.begin(), psc.triangles.end());
+  triangle_tree_.accelerate_distance_queries();
+  if (!crease_segments_.empty()) {
+    crease_tree_.insert(crease_segments_.begin(), crease_segments_.end());
+  }
+  side_of_ = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(surface_);
+  for (const Point& p : psc.points) bbox_ += p.bbox();
+}
+
+bool AabbDomain::is_inside(const Point& p) const {
+  if (!CGAL::do_overlap(bbox_, p.bbox())) return false;
+  return (*side_of_)(p) == CGAL::ON_BOUNDED_SIDE;
+}
+
+template <class Query>
+void AabbDomain::collect_hits(const Query& q, std::vector<SurfaceHit>& hits) const {
+  using Intersection = typename TriangleTree::Intersection_and_primitive_id<Query>::Type;
+  thread_local std::vector<Intersection> found;
+  found.clear();
+  triangle_tree_.all_intersections(q, std::back_inserter(found));
+  for (const Intersection& item : found) {
+    int patch = psc_.triangle_patch[item.second - psc_.triangles.begin()];
+    if (const Point* p = boost::get<Point>(&item.first)) {
+      hits.push_back({*p, patch});
+    } else if (const Segment* s = boost::get<Segment>(&item.first)) {
+      hits.push_back({s->source(), patch});
+      hits.push_back({s->target(), patch});
+    }
+  }
+}
+
+void AabbDomain::intersect(const Segment& s, std::vector<SurfaceHit>& hits) const {
+  if (s.is_degenerate()) return;
+  collect_hits(s, hits);
+}
+
+void AabbDomain::intersect(const Ray& r, std::vector<SurfaceHit>& hits) const {
+  if (r.is_degenerate()) return;
+  collect_hits(r, hits);
+}
+
+SurfaceHit AabbDomain::closest_surface_point(const Point& p) const {
+  auto [point, primitive] = triangle_tree_.closest_point_and_primitive(p);
+  return {point, psc_.triangle_patch[primitive - psc_.triangles.begin()]};
+}
+
+namespace {
+// Nearest primitive of `tree` within `radius` of `center` whose feature id (looked up by
+// `feature_of`) is not in the sorted list `own`.
+template <class Tree, class FeatureOf>
+double distance_to_foreign_primitive(const Tree& tree, const Point& center, double radius, const std::vector<int>& own,
+                                     FeatureOf feature_of) {
+  CGAL::Bbox_3 box(center.x() - radius, center.y() - radius, center.z() - radius, center.x() + radius,
+                   center.y() + radius, center.z() + radius);
+  std::vector<typename Tree::Primitive_id> nearby;
+  tree.all_intersected_primitives(box, std::back_inserter(nearby));
+  double nearest = radius;
+  for (auto primitive : nearby) {
+    if (std::binary_search(own.begin(), own.end(), feature_of(primitive))) continue;
+    nearest = std::min(nearest, std::sqrt(CGAL::squared_distance(center, *primitive)));
+  }
+  return nearest;
+}
+}  // namespace
+
+double AabbDomain::distance_to_other_patches(const Point& center, double radius, const std::vector<int>& own_patches) const {
+  return distance_to_foreign_primitive(triangle_tree_, center, radius, own_patches, [this](TriangleIterator t) {
+    return psc_.triangle_patch[t - psc_.triangles.begin()];
+  });
+}
+
+double AabbDomain::distance_to_other_creases(const Point& center, double radius, const std::vector<int>& own_creases) const {
+  if (crease_segments_.empty()) return radius;
+  return distance_to_foreign_primitive(crease_tree_, center, radius, own_creases, [this](SegmentIterator s) {
+    return crease_segment_ids_[s - crease_segments_.begin()];
+  });
+}
+
+}  // namespace fcm

@@ -1,0 +1,61 @@
+#include "criteria.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fcm {
+
+Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
+  const FacetInfo& facet = c->info().facets[i];
+  VertexHandle v[3] = {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
+  Point p[3] = {position(v[0]), position(v[1]), position(v[2])};
+  double edge2[3] = {CGAL::squared_distance(p[0], p[1]), CGAL::squared_distance(p[1], p[2]),
+                     CGAL::squared_distance(p[2], p[0])};
+  Assessment result;
+  result.priority = facet.squared_ball_radius;
+  result.shortest_edge = std::sqrt(*std::min_element(edge2, edge2 + 3));
+  double longest2 = *std::max_element(edge2, edge2 + 3);
+
+  bool topology_ok = facet.surface_hits == 1;  // several hits: the dual edge crosses a fold
+  for (VertexHandle vh : v) topology_ok = topology_ok && rd.vertex_on_patch(vh, facet.patch);
+  if (!topology_ok) {
+    result.defect = Defect::topology;
+  } else if (longest2 > CGAL::square(criteria.max_size)) {
+    result.defect = Defect::size;
+  } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * result.shortest_edge)) {
+    // Radius of the surface Delaunay ball, not of the triangle: it is the distance at which the
+    // Steiner point lands from every other vertex, so refining for it never creates shorter
+    // edges (with unweighted vertices it is the circumradius on a flat patch).
+    result.defect = Defect::shape;
+  } else {
+    // The dual line of the facet passes through its weighted circumcenter; the surface center
+    // lies on it, so their distance is how far the facet is from the surface.
+    Point center = Kernel().construct_weighted_circumcenter_3_object()(v[0]->point(), v[1]->point(), v[2]->point());
+    if (CGAL::squared_distance(center, facet.surface_center) > CGAL::square(criteria.facet_distance))
+      result.defect = Defect::approximation;
+  }
+  return result;
+}
+
+Assessment assess_cell(const Criteria& criteria, CellHandle c) {
+  const CellInfo& info = c->info();
+  Assessment result;
+  const WeightedPoint& apex = c->vertex(0)->point();
+  double radius2 = CGAL::squared_distance(info.orthocenter, apex.point()) - apex.weight();
+  result.priority = radius2;
+  double shortest2 = HUGE_VAL, longest2 = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      double e2 = CGAL::squared_distance(position(c->vertex(a)), position(c->vertex(b)));
+      shortest2 = std::min(shortest2, e2);
+      longest2 = std::max(longest2, e2);
+    }
+  result.shortest_edge = std::sqrt(shortest2);
+  if (info.has_far_vertex || longest2 > CGAL::square(criteria.max_size))
+    result.defect = Defect::size;
+  else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
+    result.defect = Defect::shape;
+  return result;
+}
+
+}  // namespace fcm

@@ -1,0 +1,173 @@
+// fcm-tet command line: the contract is native/README.md. Everything is caught here: user errors
+// become exit codes 2 or 3 with one ERROR line, anything else exit 1; nothing aborts.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "fcm/input_error.h"
+#include "fcm/medit_mesh.h"
+#include "fcm/mesher.h"
+
+namespace {
+
+enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLimit = 4 };
+
+const char* kUsage =
+    "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--facet-distance E]\n"
+    "               [--facet-radius-edge R] [--radius-edge-ratio R] [--seed N] [--max-vertices N]\n"
+    "       fcm-tet --validate INPUT.mesh\n"
+    "       fcm-tet --version\n";
+
+[[noreturn]] void parameter_error(const std::string& message) {
+  throw fcm::InputError(fcm::InputErrorKind::parameter, message);
+}
+
+double parse_number(const std::string& option, const char* text) {
+  char* end = nullptr;
+  double value = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(value))
+    parameter_error(option + " expects a number, got '" + text + "'");
+  return value;
+}
+
+long parse_integer(const std::string& option, const char* text) {
+  char* end = nullptr;
+  long value = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || value < 0) parameter_error(option + " expects a non-negative integer, got '" + text + "'");
+  return value;
+}
+
+struct CommandLine {
+  bool version = false;
+  bool validate_only = false;
+  std::vector<std::string> files;
+  fcm::MeshParameters parameters;
+};
+
+CommandLine parse(int argc, char** argv) {
+  CommandLine cl;
+  bool has_max_size = false;
+  for (int a = 1; a < argc; ++a) {
+    std::string arg = argv[a];
+    auto value = [&]() -> const char* {
+      if (a + 1 >= argc) parameter_error(arg + " needs a value");
+      return argv[++a];
+    };
+    if (arg == "--version") {
+      cl.version = true;
+    } else if (arg == "--validate") {
+      cl.validate_only = true;
+    } else if (arg == "--max-size") {
+      cl.parameters.max_size = parse_number(arg, value());
+      has_max_size = true;
+      if (cl.parameters.max_size <= 0) parameter_error("--max-size must be positive");
+    } else if (arg == "--min-size") {
+      cl.parameters.min_size = parse_number(arg, value());
+      if (cl.parameters.min_size <= 0) parameter_error("--min-size must be positive");
+    } else if (arg == "--facet-distance") {
+      cl.parameters.facet_distance = parse_number(arg, value());
+      if (cl.parameters.facet_distance <= 0) parameter_error("--facet-distance must be positive");
+    } else if (arg == "--facet-radius-edge") {
+      cl.parameters.facet_radius_edge = parse_number(arg, value());
+    } else if (arg == "--radius-edge-ratio") {
+      cl.parameters.radius_edge_ratio = parse_number(arg, value());
+    } else if (arg == "--seed") {
+      cl.parameters.seed = static_cast<unsigned>(parse_integer(arg, value()));
+    } else if (arg == "--max-vertices") {
+      cl.parameters.max_vertices = parse_integer(arg, value());
+    } else if (arg == "--help" || arg == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(kSuccess);
+    } else if (arg.size() > 1 && arg[0] == '-' && arg[1] == '-') {
+      parameter_error("unknown option " + arg);
+    } else {
+      cl.files.push_back(arg);
+    }
+  }
+  if (cl.version) return cl;
+  if (cl.validate_only) {
+    if (cl.files.size() != 1) parameter_error("--validate takes exactly one INPUT.mesh");
+  } else {
+    if (cl.files.size() != 2) parameter_error("expected INPUT.mesh and OUTPUT.mesh");
+    if (!has_max_size) parameter_error("--max-size is required");
+  }
+  return cl;
+}
+
+void print_progress(const std::string& phase, long done, long total, const std::string& text) {
+  std::printf("PROGRESS %s %ld %ld %s\n", phase.c_str(), done, total, text.c_str());
+  std::fflush(stdout);
+}
+
+void print_stats(const fcm::Statistics& stats, const char* status) {
+  std::printf("STATS {\"status\": \"%s\"", status);
+  for (const auto& [name, value] : stats.entries()) {
+    if (value == std::floor(value) && std::abs(value) < 1e15)
+      std::printf(", \"%s\": %.0f", name.c_str(), value);
+    else
+      std::printf(", \"%s\": %.6g", name.c_str(), value);
+  }
+  std::printf("}\n");
+  std::fflush(stdout);
+}
+
+int report_error(const char* kind, const std::string& message, int code) {
+  std::string one_line = message;
+  for (char& c : one_line)
+    if (c == '\n') c = ' ';
+  std::fprintf(stderr, "ERROR %s: %s\n", kind, one_line.c_str());
+  return code;
+}
+
+int run(int argc, char** argv) {
+  CommandLine cl = parse(argc, argv);
+  if (cl.version) {
+    std::printf("fcm-tet %s exchange=1\n", FCM_VERSION);
+    return kSuccess;
+  }
+  if (!cl.validate_only) cl.parameters = fcm::resolve_parameters(cl.parameters);  // parameter errors before reading
+  print_progress("read", 0, 1, cl.files[0]);
+  fcm::MeditMesh surface = fcm::read_medit(cl.files[0]);
+  if (cl.validate_only) {
+    fcm::validate_psc(surface);
+    print_progress("validate", 1, 1, "valid PSC");
+    return kSuccess;
+  }
+  fcm::MeshResult result = fcm::generate_tetrahedral_mesh(surface, cl.parameters, print_progress);
+  print_progress("write", 0, 1, cl.files[1]);
+  fcm::write_medit(cl.files[1], result.volume);
+  bool limit = result.status == fcm::MeshStatus::limit_reached;
+  print_stats(result.statistics, limit ? "limit" : "success");
+  if (limit)
+    return report_error("limit", "--max-vertices " + std::to_string(cl.parameters.max_vertices) +
+                                     " reached; the partial mesh was written", kLimit);
+  return kSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const fcm::InputError& e) {
+    switch (e.kind()) {
+      case fcm::InputErrorKind::geometry:
+        return report_error("geometry", e.what(), kGeometry);
+      case fcm::InputErrorKind::parameter:
+        return report_error("parameter", std::string(e.what()) + "\n" + kUsage, kParameters);
+      case fcm::InputErrorKind::file:
+        return report_error("file", e.what(), kParameters);
+    }
+  } catch (const std::bad_alloc&) {
+    return report_error("internal", "out of memory; try a larger --max-size or a smaller --max-vertices", kInternal);
+  } catch (const std::exception& e) {
+    return report_error("internal", e.what(), kInternal);
+  } catch (...) {
+    return report_error("internal", "unknown exception", kInternal);
+  }
+  return kInternal;
+}

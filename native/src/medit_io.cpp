@@ -1,0 +1,208 @@
+// MEDIT ASCII .mesh reader and writer. The reader treats the file as hostile: every count, index
+// and coordinate is checked, and every problem becomes an InputError naming the line.
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "fcm/input_error.h"
+#include "fcm/medit_mesh.h"
+
+namespace fcm {
+namespace {
+
+class Tokenizer {
+ public:
+  Tokenizer(std::string text, std::string path) : text_(std::move(text)), path_(std::move(path)) {}
+
+  // Next whitespace-separated token, skipping '#' comments; empty at end of file.
+  std::string next() {
+    skip_blanks_and_comments();
+    std::size_t begin = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    return text_.substr(begin, pos_ - begin);
+  }
+
+  long long next_integer(const char* what) {
+    std::string token = next();
+    if (token.empty()) fail(std::string("file ends while reading ") + what);
+    errno = 0;
+    char* end = nullptr;
+    long long value = std::strtoll(token.c_str(), &end, 10);
+    if (errno != 0 || *end != '\0') fail(std::string("expected an integer for ") + what + ", got '" + token + "'");
+    return value;
+  }
+
+  double next_real(const char* what) {
+    std::string token = next();
+    if (token.empty()) fail(std::string("file ends while reading ") + what);
+    char* end = nullptr;
+    double value = std::strtod(token.c_str(), &end);
+    if (*end != '\0') fail(std::string("expected a number for ") + what + ", got '" + token + "'");
+    if (!std::isfinite(value)) fail(std::string("non-finite value '") + token + "' for " + what);
+    return value;
+  }
+
+  // A count can never exceed what the remaining bytes could hold (2 bytes per number at least).
+  std::size_t next_count(const char* section, int numbers_per_entry) {
+    long long count = next_integer(section);
+    if (count < 0) fail(std::string("negative count in section ") + section);
+    std::size_t remaining = text_.size() - pos_;
+    if (static_cast<unsigned long long>(count) * numbers_per_entry > remaining / 2 + 1)
+      fail(std::string("count ") + std::to_string(count) + " in section " + section +
+           " exceeds what the rest of the file holds (truncated file?)");
+    return static_cast<std::size_t>(count);
+  }
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(InputErrorKind::file, path_ + ":" + std::to_string(line()) + ": " + message);
+  }
+
+ private:
+  void skip_blanks_and_comments() {
+    while (pos_ < text_.size()) {
+      char c = text_[pos_];
+      if (c == '#') {
+        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+      } else if (std::isspace(static_cast<unsigned char>(c))) {
+        ++pos_;
+      } else {
+        break;
+      }
+    }
+  }
+  int line() const {
+    return 1 + static_cast<int>(std::count(text_.begin(), text_.begin() + pos_, '\n'));
+  }
+
+  std::string text_;
+  std::string path_;
+  std::size_t pos_ = 0;
+};
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Reads `count` entries of `index_count` 1-based indices and one ref each; indices become 0-based.
+void read_indexed_section(Tokenizer& in, const char* section, int index_count, std::vector<int>& indices,
+                          std::vector<int>* refs) {
+  std::size_t count = in.next_count(section, index_count + (refs ? 1 : 0));
+  indices.reserve(indices.size() + count * index_count);
+  for (std::size_t e = 0; e < count; ++e) {
+    for (int k = 0; k < index_count; ++k) {
+      long long index = in.next_integer(section);
+      if (index < 1 || index > std::numeric_limits<int>::max())
+        in.fail(std::string("index ") + std::to_string(index) + " out of range in section " + section);
+      indices.push_back(static_cast<int>(index - 1));
+    }
+    if (refs) {
+      long long ref = in.next_integer(section);
+      if (ref < std::numeric_limits<int>::min() || ref > std::numeric_limits<int>::max())
+        in.fail(std::string("ref out of range in section ") + section);
+      refs->push_back(static_cast<int>(ref));
+    }
+  }
+}
+
+void check_indices(const Tokenizer& in, const std::vector<int>& indices, std::size_t vertex_count,
+                   const char* section) {
+  for (int index : indices)
+    if (static_cast<std::size_t>(index) >= vertex_count)
+      in.fail(std::string("section ") + section + " refers to vertex " + std::to_string(index + 1) +
+              " but the file has " + std::to_string(vertex_count) + " vertices");
+}
+
+}  // namespace
+
+MeditMesh read_medit(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(InputErrorKind::file, "cannot open '" + path + "'");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  Tokenizer in(buffer.str(), path);
+
+  MeditMesh mesh;
+  bool seen_version = false, seen_end = false;
+  for (std::string token = in.next(); !token.empty(); token = in.next()) {
+    std::string keyword = lowercase(token);
+    if (keyword == "meshversionformatted") {
+      long long version = in.next_integer("MeshVersionFormatted");
+      if (version < 1 || version > 2) in.fail("unsupported MeshVersionFormatted " + std::to_string(version));
+      seen_version = true;
+    } else if (keyword == "dimension") {
+      if (in.next_integer("Dimension") != 3) in.fail("only Dimension 3 is supported");
+    } else if (keyword == "vertices") {
+      std::size_t count = in.next_count("Vertices", 4);
+      mesh.points.reserve(3 * count);
+      mesh.point_refs.reserve(count);
+      for (std::size_t v = 0; v < count; ++v) {
+        for (int k = 0; k < 3; ++k) mesh.points.push_back(in.next_real("Vertices"));
+        long long ref = in.next_integer("Vertices");
+        if (ref < std::numeric_limits<int>::min() || ref > std::numeric_limits<int>::max())
+          in.fail("vertex ref out of range");
+        mesh.point_refs.push_back(static_cast<int>(ref));
+      }
+    } else if (keyword == "triangles") {
+      read_indexed_section(in, "Triangles", 3, mesh.triangles, &mesh.triangle_refs);
+    } else if (keyword == "edges") {
+      read_indexed_section(in, "Edges", 2, mesh.edges, &mesh.edge_refs);
+    } else if (keyword == "tetrahedra") {
+      read_indexed_section(in, "Tetrahedra", 4, mesh.tetrahedra, &mesh.tetrahedron_refs);
+    } else if (keyword == "corners") {
+      read_indexed_section(in, "Corners", 1, mesh.corners, nullptr);
+    } else if (keyword == "end") {
+      seen_end = true;
+      break;
+    } else {
+      in.fail("unknown or unsupported section '" + token + "'");
+    }
+  }
+  if (!seen_version) in.fail("missing 'MeshVersionFormatted' header (not a MEDIT ASCII file?)");
+  if (!seen_end) in.fail("missing 'End' keyword (truncated file?)");
+  std::size_t n = mesh.vertex_count();
+  check_indices(in, mesh.triangles, n, "Triangles");
+  check_indices(in, mesh.edges, n, "Edges");
+  check_indices(in, mesh.tetrahedra, n, "Tetrahedra");
+  check_indices(in, mesh.corners, n, "Corners");
+  return mesh;
+}
+
+namespace {
+void write_section(std::FILE* out, const char* name, const std::vector<int>& indices, const std::vector<int>* refs,
+                   int per_entry) {
+  std::size_t count = indices.size() / per_entry;
+  if (count == 0) return;
+  std::fprintf(out, "%s\n%zu\n", name, count);
+  for (std::size_t e = 0; e < count; ++e) {
+    for (int k = 0; k < per_entry; ++k) std::fprintf(out, "%d ", indices[e * per_entry + k] + 1);
+    if (refs) std::fprintf(out, "%d", (*refs)[e]);
+    std::fputc('\n', out);
+  }
+}
+}  // namespace
+
+void write_medit(const std::string& path, const MeditMesh& mesh) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw InputError(InputErrorKind::file, "cannot write '" + path + "'");
+  std::fprintf(out, "MeshVersionFormatted 2\nDimension 3\nVertices\n%zu\n", mesh.vertex_count());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    std::fprintf(out, "%.17g %.17g %.17g %d\n", mesh.points[3 * v], mesh.points[3 * v + 1], mesh.points[3 * v + 2],
+                 mesh.point_refs[v]);
+  write_section(out, "Tetrahedra", mesh.tetrahedra, &mesh.tetrahedron_refs, 4);
+  write_section(out, "Triangles", mesh.triangles, &mesh.triangle_refs, 3);
+  write_section(out, "Edges", mesh.edges, &mesh.edge_refs, 2);
+  write_section(out, "Corners", mesh.corners, nullptr, 1);
+  std::fprintf(out, "End\n");
+  bool failed = std::ferror(out) != 0;
+  if (std::fclose(out) != 0 || failed) throw InputError(InputErrorKind::file, "error while writing '" + path + "'");
+}
+
+}  // namespace fcm

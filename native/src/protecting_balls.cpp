@@ -1,0 +1,220 @@
+// Sizing of the protecting balls. Invariants we maintain (they make every segment between two
+// consecutive balls an edge of the regular triangulation, as long as no unweighted point is
+// inserted inside a ball):
+//   - consecutive balls overlap (r_a + r_b > chord),
+//   - balls that are not consecutive do not intersect,
+//   - a ball does not reach a patch or a crease it does not lie on.
+// Radii start at 0.6 x the local spacing (0.5 < 0.6 keeps consecutive balls overlapping on a
+// straight crease, 0.6 < cos(45 deg) keeps every other ball disjoint down to 4 samples per
+// circle) and shrink where clearance demands; a segment whose balls stop overlapping is split.
+#include "protecting_balls.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace fcm {
+namespace {
+constexpr double kSpacingToRadius = 0.6;
+constexpr double kClearance = 0.9;      // keep 10 % distance from foreign features
+constexpr double kMinimalOverlap = 1.05;  // r_a + r_b >= 1.05 chord
+
+double distance(const Point& a, const Point& b) { return std::sqrt(CGAL::squared_distance(a, b)); }
+}  // namespace
+
+CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, double max_size, double min_size,
+                                   double max_chord_error)
+    : psc_(psc), domain_(domain), max_size_(max_size), min_size_(min_size), max_chord_error_(max_chord_error) {
+  corner_ball_of_vertex_.assign(psc.points.size(), -1);
+  corner_creases_.assign(psc.points.size(), {});
+  for (int c : psc.corners) {
+    corner_ball_of_vertex_[c] = static_cast<int>(balls_.size());
+    ProtectingBall ball;
+    ball.center = psc.points[c];
+    ball.dimension = VertexDimension::corner;
+    ball.feature = c;
+    balls_.push_back(ball);
+  }
+  for (std::size_t i = 0; i < psc.creases.size(); ++i) {
+    const CreaseChain& crease = psc.creases[i];
+    Chain chain;
+    chain.crease_id = crease.crease_id;
+    chains_.push_back(chain);
+    double length = crease.length();
+    bool loop = crease.vertices.front() == crease.vertices.back();
+    int segments = std::max(static_cast<int>(std::ceil(length / max_size - 1e-9)), loop ? 4 : 1);
+    int first = crease.has_corner_ends ? corner_ball_of_vertex_[crease.vertices.front()]
+                                       : add_crease_ball(static_cast<int>(i), 0.0);
+    int last = crease.has_corner_ends ? corner_ball_of_vertex_[crease.vertices.back()] : first;
+    chains_[i].balls.push_back(first);
+    chains_[i].arc.push_back(0.0);
+    for (int k = 1; k < segments; ++k) {
+      double s = length * k / segments;
+      chains_[i].balls.push_back(add_crease_ball(static_cast<int>(i), s));
+      chains_[i].arc.push_back(s);
+    }
+    chains_[i].balls.push_back(last);
+    chains_[i].arc.push_back(length);
+    if (crease.has_corner_ends)
+      for (int end : {crease.vertices.front(), crease.vertices.back()}) corner_creases_[end].push_back(crease.crease_id);
+  }
+  for (auto& ids : corner_creases_) {
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  }
+  settle();
+}
+
+int CreaseProtection::add_crease_ball(int chain, double arc) {
+  ProtectingBall ball;
+  ball.center = psc_.creases[chain].point_at(arc, psc_.points);
+  ball.dimension = VertexDimension::crease;
+  ball.feature = psc_.creases[chain].crease_id;
+  balls_.push_back(ball);
+  return static_cast<int>(balls_.size()) - 1;
+}
+
+bool CreaseProtection::can_split(int chain, int k) const {
+  const Chain& c = chains_[chain];
+  return c.arc[k + 1] - c.arc[k] >= 2 * min_size_;
+}
+
+void CreaseProtection::insert_split(int chain, int k) {
+  Chain& c = chains_[chain];
+  double s = 0.5 * (c.arc[k] + c.arc[k + 1]);
+  int ball = add_crease_ball(chain, s);
+  c.balls.insert(c.balls.begin() + k + 1, ball);
+  c.arc.insert(c.arc.begin() + k + 1, s);
+}
+
+double CreaseProtection::chord_error(int chain, int k) const {
+  const CreaseChain& crease = psc_.creases[chain];
+  const Chain& c = chains_[chain];
+  Segment chord(balls_[c.balls[k]].center, balls_[c.balls[k + 1]].center);
+  if (chord.is_degenerate()) return 0;
+  auto begin = std::upper_bound(crease.arc_length.begin(), crease.arc_length.end(), c.arc[k]);
+  auto end = std::lower_bound(crease.arc_length.begin(), crease.arc_length.end(), c.arc[k + 1]);
+  double error = 0;
+  for (auto it = begin; it < end; ++it)
+    error = std::max(error, std::sqrt(CGAL::squared_distance(psc_.points[crease.vertices[it - crease.arc_length.begin()]], chord)));
+  return error;
+}
+
+bool CreaseProtection::adjacent(int a, int b) const {
+  const std::vector<int>& n = neighbours_[a];
+  return a == b || std::find(n.begin(), n.end(), b) != n.end();
+}
+
+void CreaseProtection::compute_radii() {
+  neighbours_.assign(balls_.size(), {});
+  for (const Chain& chain : chains_)
+    for (std::size_t k = 0; k + 1 < chain.balls.size(); ++k) {
+      int a = chain.balls[k], b = chain.balls[k + 1];
+      if (!adjacent(a, b)) {
+        neighbours_[a].push_back(b);
+        neighbours_[b].push_back(a);
+      }
+    }
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    ProtectingBall& ball = balls_[i];
+    double spacing = HUGE_VAL;
+    for (int n : neighbours_[i]) spacing = std::min(spacing, distance(ball.center, balls_[n].center));
+    double r = neighbours_[i].empty() ? 0.5 * max_size_ : kSpacingToRadius * spacing;  // isolated corner
+    bool corner = ball.dimension == VertexDimension::corner;
+    const std::vector<int>& own_patches =
+        corner ? psc_.patches_of_vertex(ball.feature) : psc_.patches_of_crease(ball.feature);
+    r = std::min(r, kClearance * domain_.distance_to_other_patches(ball.center, r / kClearance, own_patches));
+    std::vector<int> own_creases = corner ? corner_creases_[ball.feature] : std::vector<int>{ball.feature};
+    r = std::min(r, kClearance * domain_.distance_to_other_creases(ball.center, r / kClearance, own_creases));
+    ball.radius = r;
+  }
+  // Non-adjacent balls that intersect both shrink; a sweep along x finds the candidate pairs.
+  std::vector<int> order(balls_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::make_pair(balls_[a].center.x(), a) < std::make_pair(balls_[b].center.x(), b);
+  });
+  double largest = 0;
+  for (const ProtectingBall& ball : balls_) largest = std::max(largest, ball.radius);
+  std::vector<double> factor(balls_.size(), 1.0);
+  for (std::size_t p = 0; p < order.size(); ++p) {
+    const ProtectingBall& a = balls_[order[p]];
+    for (std::size_t q = p + 1; q < order.size(); ++q) {
+      const ProtectingBall& b = balls_[order[q]];
+      if (b.center.x() - a.center.x() > a.radius + largest) break;
+      double d = distance(a.center, b.center);
+      if (d >= a.radius + b.radius || adjacent(order[p], order[q])) continue;
+      double f = kClearance * d / (a.radius + b.radius);
+      factor[order[p]] = std::min(factor[order[p]], f);
+      factor[order[q]] = std::min(factor[order[q]], f);
+    }
+  }
+  for (std::size_t i = 0; i < balls_.size(); ++i) balls_[i].radius *= factor[i];
+}
+
+std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
+  std::vector<std::pair<int, int>> splits;
+  unresolved_conflicts_ = 0;
+  for (std::size_t i = 0; i < chains_.size(); ++i) {
+    const Chain& chain = chains_[i];
+    for (std::size_t k = 0; k + 1 < chain.balls.size(); ++k) {
+      const ProtectingBall& a = balls_[chain.balls[k]];
+      const ProtectingBall& b = balls_[chain.balls[k + 1]];
+      bool needed = chain.arc[k + 1] - chain.arc[k] > max_size_ * (1 + 1e-9) ||
+                    a.radius + b.radius < kMinimalOverlap * distance(a.center, b.center) ||
+                    chord_error(static_cast<int>(i), static_cast<int>(k)) > max_chord_error_;
+      if (!needed) continue;
+      if (can_split(static_cast<int>(i), static_cast<int>(k)))
+        splits.emplace_back(static_cast<int>(i), static_cast<int>(k));
+      else
+        ++unresolved_conflicts_;
+    }
+  }
+  return splits;
+}
+
+void CreaseProtection::settle() {
+  for (int round = 0; round < 64; ++round) {
+    compute_radii();
+    std::vector<std::pair<int, int>> splits = splits_needed();
+    if (splits.empty()) return;
+    // Split from the end of each chain so the earlier indices stay valid.
+    std::sort(splits.rbegin(), splits.rend());
+    for (auto [chain, k] : splits) insert_split(chain, k);
+  }
+}
+
+std::vector<int> CreaseProtection::apply_splits(std::vector<std::pair<int, int>> splits) {
+  splits.erase(std::remove_if(splits.begin(), splits.end(), [&](auto s) { return !can_split(s.first, s.second); }),
+               splits.end());
+  if (splits.empty()) return {};
+  std::vector<std::pair<Point, double>> before;
+  for (const ProtectingBall& ball : balls_) before.emplace_back(ball.center, ball.radius);
+  std::sort(splits.rbegin(), splits.rend());
+  splits.erase(std::unique(splits.begin(), splits.end()), splits.end());
+  for (auto [chain, k] : splits) insert_split(chain, k);
+  settle();
+  std::vector<int> changed;
+  for (std::size_t i = 0; i < balls_.size(); ++i)
+    if (i >= before.size() || before[i].first != balls_[i].center ||
+        std::abs(before[i].second - balls_[i].radius) > 1e-12 * max_size_)
+      changed.push_back(static_cast<int>(i));
+  return changed;
+}
+
+std::vector<int> CreaseProtection::refine_around(int ball) {
+  std::vector<std::pair<int, int>> splits;
+  for (std::size_t i = 0; i < chains_.size(); ++i) {
+    const std::vector<int>& balls = chains_[i].balls;
+    for (std::size_t k = 0; k < balls.size(); ++k) {
+      if (balls[k] != ball) continue;
+      if (k > 0) splits.emplace_back(static_cast<int>(i), static_cast<int>(k) - 1);
+      if (k + 1 < balls.size()) splits.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+  }
+  return apply_splits(std::move(splits));
+}
+
+std::vector<int> CreaseProtection::split_segment(int chain, int k) { return apply_splits({{chain, k}}); }
+
+}  // namespace fcm

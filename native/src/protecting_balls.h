@@ -1,0 +1,70 @@
+#pragma once
+// Protection of corners and creases by weighted points (balls), so that the regular triangulation
+// keeps every crease segment between consecutive balls as an edge (the DelPSC approach that the
+// paper lists as future work, and that CGAL Mesh_3 uses for features).
+#include <vector>
+
+#include "aabb_domain.h"
+#include "geometry_types.h"
+#include "psc.h"
+
+namespace fcm {
+
+struct ProtectingBall {
+  Point center;
+  double radius = 0;
+  VertexDimension dimension = VertexDimension::crease;  // corner or crease
+  int feature = 0;                 // corner: PSC vertex index; crease: crease id
+  VertexHandle vertex;             // its vertex in the triangulation, once inserted
+};
+
+class CreaseProtection {
+ public:
+  CreaseProtection(const Psc& psc, const AabbDomain& domain, double max_size, double min_size, double max_chord_error);
+
+  const std::vector<ProtectingBall>& balls() const { return balls_; }
+  void set_vertex(int ball, VertexHandle v) { balls_[ball].vertex = v; }
+
+  // Consecutive balls of each crease chain (a closed chain ends with its first ball).
+  struct Chain {
+    int crease_id;
+    std::vector<int> balls;
+    std::vector<double> arc;  // arc length of each ball along the chain
+  };
+  const std::vector<Chain>& chains() const { return chains_; }
+
+  // Halves the spacing on the crease segments next to `ball`. Returns the balls whose center or
+  // radius changed or that are new, which must be (re)inserted; empty if the min_size guard forbids.
+  std::vector<int> refine_around(int ball);
+  // Splits one segment (between chains()[chain].balls[k] and [k+1]); same return convention.
+  std::vector<int> split_segment(int chain, int k);
+
+  // Pairs of consecutive balls that still do not overlap or non-adjacent balls that still
+  // intersect after the guard stopped the splitting.
+  int unresolved_conflicts() const { return unresolved_conflicts_; }
+
+ private:
+  int add_crease_ball(int chain, double arc);
+  bool can_split(int chain, int k) const;
+  void insert_split(int chain, int k);
+  // Radii from spacing and clearance, then the splits they call for, until stable.
+  void settle();
+  void compute_radii();
+  // Segments (chain, k) to split: too long, too far from the polyline, or whose balls no longer overlap.
+  std::vector<std::pair<int, int>> splits_needed();
+  std::vector<int> apply_splits(std::vector<std::pair<int, int>> splits);
+  double chord_error(int chain, int k) const;
+  bool adjacent(int a, int b) const;
+
+  const Psc& psc_;
+  const AabbDomain& domain_;
+  double max_size_, min_size_, max_chord_error_;
+  std::vector<ProtectingBall> balls_;
+  std::vector<Chain> chains_;
+  std::vector<int> corner_ball_of_vertex_;           // PSC vertex -> ball, -1 if not a corner
+  std::vector<std::vector<int>> corner_creases_;     // PSC vertex -> crease ids ending there, sorted
+  std::vector<std::vector<int>> neighbours_;         // consecutive balls of each ball
+  int unresolved_conflicts_ = 0;
+};
+
+}  // namespace fcm

@@ -1,0 +1,57 @@
+// Element quality of the output: dihedral angles and radius ratio (3 inradius / circumradius,
+// 1 for the regular tetrahedron). Works on the flat output arrays, so it measures what is written.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "fcm/mesher.h"
+#include "geometry_types.h"
+
+namespace fcm {
+
+void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics) {
+  static const int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  double min_dihedral = 180, max_dihedral = 0, min_ratio = 1, sum_ratio = 0;
+  long under[3] = {0, 0, 0};
+  const double thresholds[3] = {5, 10, 15};
+  std::size_t count = mesh.tetrahedron_count();
+  for (std::size_t t = 0; t < count; ++t) {
+    std::array<Point, 4> p;
+    for (int k = 0; k < 4; ++k) {
+      const double* x = &mesh.points[3 * mesh.tetrahedra[4 * t + k]];
+      p[k] = Point(x[0], x[1], x[2]);
+    }
+    double tet_min = 180, tet_max = 0;
+    for (const auto& e : kEdges) {
+      // Dihedral angle at edge (a, b) between the faces through c and through d.
+      Vector axis = p[e[1]] - p[e[0]];
+      Vector nc = CGAL::cross_product(axis, p[e[2]] - p[e[0]]);
+      Vector nd = CGAL::cross_product(axis, p[e[3]] - p[e[0]]);
+      double denominator = std::sqrt(nc.squared_length() * nd.squared_length());
+      double angle = denominator > 0 ? std::acos(std::clamp(nc * nd / denominator, -1.0, 1.0)) * 180 / M_PI : 0;
+      tet_min = std::min(tet_min, angle);
+      tet_max = std::max(tet_max, angle);
+    }
+    min_dihedral = std::min(min_dihedral, tet_min);
+    max_dihedral = std::max(max_dihedral, tet_max);
+    for (int k = 0; k < 3; ++k) under[k] += tet_min < thresholds[k];
+
+    double volume = std::abs(CGAL::volume(p[0], p[1], p[2], p[3]));
+    double area = 0;
+    for (int k = 0; k < 4; ++k) area += std::sqrt(Triangle(p[(k + 1) % 4], p[(k + 2) % 4], p[(k + 3) % 4]).squared_area());
+    double inradius = area > 0 ? 3 * volume / area : 0;
+    double circumradius = std::sqrt(CGAL::squared_radius(p[0], p[1], p[2], p[3]));
+    double ratio = circumradius > 0 && std::isfinite(circumradius) ? 3 * inradius / circumradius : 0;
+    min_ratio = std::min(min_ratio, ratio);
+    sum_ratio += ratio;
+  }
+  statistics.set("min_dihedral", count ? min_dihedral : 0);
+  statistics.set("max_dihedral", count ? max_dihedral : 0);
+  statistics.set("tets_dihedral_under_5", static_cast<double>(under[0]));
+  statistics.set("tets_dihedral_under_10", static_cast<double>(under[1]));
+  statistics.set("tets_dihedral_under_15", static_cast<double>(under[2]));
+  statistics.set("min_radius_ratio", count ? min_ratio : 0);
+  statistics.set("mean_radius_ratio", count ? sum_ratio / count : 0);
+}
+
+}  // namespace fcm

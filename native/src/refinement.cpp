@@ -1,0 +1,175 @@
+#include "refinement.h"
+
+#include <algorithm>
+
+#include "initialization.h"
+
+namespace fcm {
+
+Refinement::Refinement(RestrictedDelaunay& rd, CreaseProtection& protection, const Criteria& criteria,
+                       long max_vertices, const ProgressCallback& progress)
+    : rd_(rd), protection_(protection), criteria_(criteria), max_vertices_(max_vertices), progress_(progress) {}
+
+void Refinement::consider_facet(CellHandle c, int i) {
+  if (!c->info().facets[i].restricted()) return;
+  Assessment a = assess_facet(rd_, criteria_, c, i);
+  if (a.bad() && !a.guarded(criteria_)) facet_queue_.push({a.priority, c->info().id, c, i});
+}
+
+void Refinement::consider_cell(CellHandle c) {
+  if (!c->info().inside) return;
+  Assessment a = assess_cell(criteria_, c);
+  if (a.bad() && !a.guarded(criteria_)) cell_queue_.push({a.priority, c->info().id, c, -1});
+}
+
+void Refinement::enqueue(const std::vector<CellHandle>& fresh) {
+  if (fresh.empty()) return;
+  std::uint64_t first_fresh_id = fresh.front()->info().id;
+  for (CellHandle c : fresh) first_fresh_id = std::min(first_fresh_id, c->info().id);
+  for (CellHandle c : fresh) {
+    consider_cell(c);
+    // Each facet once: from the fresh side, or from the older fresh cell when both are fresh.
+    for (int i = 0; i < 4; ++i) {
+      std::uint64_t neighbour_id = c->neighbor(i)->info().id;
+      if (neighbour_id < first_fresh_id || c->info().id < neighbour_id) consider_facet(c, i);
+    }
+  }
+}
+
+void Refinement::enqueue_all() {
+  const RegularTriangulation& tr = rd_.triangulation();
+  for (auto c = tr.all_cells_begin(); c != tr.all_cells_end(); ++c) {
+    consider_cell(c);
+    for (int i = 0; i < 4; ++i)
+      if (rd_.is_canonical_side(c, i)) consider_facet(c, i);
+  }
+}
+
+void Refinement::insert(const SteinerPoint& steiner) {
+  fresh_.clear();
+  if (rd_.insert(WeightedPoint(steiner.point, 0), steiner.info, fresh_) == VertexHandle()) {
+    ++skipped_guard_;
+    return;
+  }
+  ++insertions_;
+  enqueue(fresh_);
+}
+
+bool Refinement::reprotect(const std::vector<int>& changed_balls) {
+  if (changed_balls.empty()) return false;
+  ++protection_refinements_;
+  for (int b : changed_balls) {
+    VertexHandle v = protection_.balls()[b].vertex;
+    if (v == VertexHandle()) continue;
+    fresh_.clear();
+    rd_.remove(v, fresh_);
+    protection_.set_vertex(b, VertexHandle());
+    enqueue(fresh_);
+  }
+  for (int b : changed_balls) {
+    fresh_.clear();
+    insert_protecting_ball(rd_, protection_, b, fresh_);
+    enqueue(fresh_);
+  }
+  return true;
+}
+
+void Refinement::process(const Task& task) {
+  CellHandle c = task.cell;
+  SteinerPoint steiner;
+  if (task.facet >= 0) {
+    if (!c->info().facets[task.facet].restricted()) return;
+    Assessment a = assess_facet(rd_, criteria_, c, task.facet);
+    if (!a.bad()) return;
+    steiner = facet_steiner_point(rd_, criteria_, c, task.facet);
+  } else {
+    if (!c->info().inside || !assess_cell(criteria_, c).bad()) return;
+    steiner = cell_steiner_point(rd_, criteria_, c);
+  }
+  switch (steiner.action) {
+    case SteinerAction::insert:
+      insert(steiner);
+      break;
+    case SteinerAction::refine_protection:
+      if (!reprotect(protection_.refine_around(steiner.ball))) ++skipped_protection_guard_;
+      break;
+    case SteinerAction::skip:
+      ++skipped_guard_;
+      break;
+  }
+}
+
+int Refinement::count_missing_crease_edges() const {
+  int missing = 0;
+  for (const CreaseProtection::Chain& chain : protection_.chains())
+    for (std::size_t k = 0; k + 1 < chain.balls.size(); ++k) {
+      VertexHandle a = protection_.balls()[chain.balls[k]].vertex, b = protection_.balls()[chain.balls[k + 1]].vertex;
+      missing += a == VertexHandle() || b == VertexHandle() || !rd_.is_edge(a, b);
+    }
+  return missing;
+}
+
+bool Refinement::repair_crease_edges() {
+  const std::vector<CreaseProtection::Chain>& chains = protection_.chains();
+  for (std::size_t i = 0; i < chains.size(); ++i)
+    for (std::size_t k = 0; k + 1 < chains[i].balls.size(); ++k) {
+      VertexHandle a = protection_.balls()[chains[i].balls[k]].vertex;
+      VertexHandle b = protection_.balls()[chains[i].balls[k + 1]].vertex;
+      if (a != VertexHandle() && b != VertexHandle() && rd_.is_edge(a, b)) continue;
+      if (reprotect(protection_.split_segment(static_cast<int>(i), static_cast<int>(k)))) {
+        ++crease_repairs_;
+        return true;
+      }
+    }
+  return false;
+}
+
+MeshStatus Refinement::run() {
+  constexpr int kMaxCreaseRepairs = 200;
+  while (crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) {
+  }
+  enqueue_all();
+  long reported = 0;
+  while (true) {
+    if (static_cast<long>(rd_.number_of_vertices()) >= max_vertices_) return MeshStatus::limit_reached;
+    std::priority_queue<Task>* queue = !facet_queue_.empty() ? &facet_queue_ : !cell_queue_.empty() ? &cell_queue_ : nullptr;
+    if (!queue) {
+      // Creases first in principle; in practice a missing crease edge only shows up once the
+      // surface is dense, so check again whenever the queues run dry.
+      if (crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) continue;
+      return MeshStatus::success;
+    }
+    Task task = queue->top();
+    queue->pop();
+    if (task.cell->info().id != task.cell_id) continue;  // destroyed since it was queued
+    process(task);
+    if (insertions_ - reported >= 2000) {
+      reported = insertions_;
+      progress_("refine", static_cast<long>(rd_.number_of_vertices()), max_vertices_,
+                std::to_string(facet_queue_.size()) + " facets and " + std::to_string(cell_queue_.size()) +
+                    " cells queued");
+    }
+  }
+}
+
+void Refinement::add_statistics(Statistics& statistics) const {
+  long facets_left = 0, cells_left = 0;
+  const RegularTriangulation& tr = rd_.triangulation();
+  for (auto c = tr.all_cells_begin(); c != tr.all_cells_end(); ++c) {
+    if (c->info().inside && assess_cell(criteria_, c).bad()) ++cells_left;
+    for (int i = 0; i < 4; ++i)
+      if (rd_.is_canonical_side(c, i) && c->info().facets[i].restricted() && assess_facet(rd_, criteria_, c, i).bad())
+        ++facets_left;
+  }
+  statistics.set("steiner_insertions", insertions_);
+  statistics.set("protection_refinements", protection_refinements_);
+  statistics.set("crease_edge_repairs", crease_repairs_);
+  statistics.set("skipped_min_size_guard", skipped_guard_);
+  statistics.set("skipped_protection_guard", skipped_protection_guard_);
+  statistics.set("unrefined_facets", facets_left);
+  statistics.set("unrefined_cells", cells_left);
+  statistics.set("protection_conflicts_unresolved", protection_.unresolved_conflicts());
+  statistics.set("crease_edges_missing", count_missing_crease_edges());
+}
+
+}  // namespace fcm

@@ -1,0 +1,64 @@
+#pragma once
+// Paper 2.4: refinement in order of increasing dimension (crease edges, restricted facets, then
+// restricted cells), one Steiner point at a time from priority queues.
+#include <cstdint>
+#include <queue>
+#include <tuple>
+#include <vector>
+
+#include "criteria.h"
+#include "fcm/mesher.h"
+#include "protecting_balls.h"
+#include "restricted_delaunay.h"
+#include "steiner_points.h"
+
+namespace fcm {
+
+class Refinement {
+ public:
+  Refinement(RestrictedDelaunay& rd, CreaseProtection& protection, const Criteria& criteria, long max_vertices,
+             const ProgressCallback& progress);
+
+  MeshStatus run();
+  void add_statistics(Statistics& statistics) const;
+
+ private:
+  struct Task {
+    double priority;
+    std::uint64_t cell_id;  // the cell is stale when its id changed (CGAL recycles cell memory)
+    CellHandle cell;
+    int facet;  // -1 for the cell itself
+    bool operator<(const Task& other) const {
+      // Largest priority first; ties go to the oldest cell, so the order never depends on pointers.
+      return std::tie(priority, other.cell_id, other.facet) < std::tie(other.priority, cell_id, facet);
+    }
+  };
+
+  void enqueue(const std::vector<CellHandle>& fresh);
+  void enqueue_all();
+  void consider_facet(CellHandle c, int i);
+  void consider_cell(CellHandle c);
+  void process(const Task& task);
+  void insert(const SteinerPoint& steiner);
+  // Reinserts the balls whose size changed; false if there was nothing to change.
+  bool reprotect(const std::vector<int>& changed_balls);
+  // Splits the protection where two consecutive balls are not joined by an edge; true if it did.
+  bool repair_crease_edges();
+  int count_missing_crease_edges() const;
+
+  RestrictedDelaunay& rd_;
+  CreaseProtection& protection_;
+  Criteria criteria_;
+  long max_vertices_;
+  const ProgressCallback& progress_;
+  std::priority_queue<Task> facet_queue_, cell_queue_;
+  std::vector<CellHandle> fresh_;
+
+  long insertions_ = 0;
+  long protection_refinements_ = 0;
+  long skipped_guard_ = 0;
+  long skipped_protection_guard_ = 0;
+  long crease_repairs_ = 0;
+};
+
+}  // namespace fcm

@@ -1,0 +1,173 @@
+// All calls into CGAL's Regular_triangulation_3 go through this file, so its heavy templates are
+// instantiated once.
+#include "restricted_delaunay.h"
+
+#include <algorithm>
+
+namespace fcm {
+
+RestrictedDelaunay::RestrictedDelaunay(const AabbDomain& domain) : domain_(domain) {
+  const CGAL::Bbox_3& b = domain.bbox();
+  double diagonal2 = CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) + CGAL::square(b.zmax() - b.zmin());
+  duplicate_tolerance2_ = 1e-20 * diagonal2;
+}
+
+VertexHandle RestrictedDelaunay::insert(const WeightedPoint& p, VertexInfo info, std::vector<CellHandle>& fresh) {
+  std::size_t before = tr_.number_of_vertices();
+  int dimension_before = tr_.dimension();
+  VertexHandle v;
+  if (dimension_before == 3) {
+    RegularTriangulation::Locate_type lt;
+    int li, lj;
+    CellHandle c = tr_.locate(p, lt, li, lj, hint_);
+    if (lt == RegularTriangulation::VERTEX || tr_.side_of_power_sphere(c, p) != CGAL::ON_BOUNDED_SIDE)
+      return VertexHandle();  // duplicate or hidden
+    mark_destroyed_cells(p, c);
+    v = tr_.insert(p, lt, c, li, lj);
+  } else {
+    v = tr_.insert(p, hint_);
+  }
+  if (v == VertexHandle() || tr_.number_of_vertices() == before) return VertexHandle();
+  info.id = next_vertex_id_++;
+  v->info() = info;
+  hint_ = v->cell();
+  if (tr_.dimension() < 3) return v;  // no cells yet, nothing to cache
+  std::size_t first = fresh.size();
+  if (dimension_before < 3) {
+    for (auto c = tr_.all_cells_begin(); c != tr_.all_cells_end(); ++c) fresh.push_back(c);
+  } else {
+    tr_.incident_cells(v, std::back_inserter(fresh));
+  }
+  fill_caches(fresh.begin() + first, fresh.end());
+  return v;
+}
+
+// CGAL recycles the memory of destroyed cells and a freed cell still holds its old info, so queue
+// entries recognise a destroyed cell only if we clear its id before CGAL destroys it.
+void RestrictedDelaunay::mark_destroyed_cells(const WeightedPoint& p, CellHandle located) {
+  dying_.clear();
+  tr_.find_conflicts(p, located, CGAL::Emptyset_iterator(), std::back_inserter(dying_));
+  for (CellHandle c : dying_) c->info().id = 0;
+}
+
+void RestrictedDelaunay::remove(VertexHandle v, std::vector<CellHandle>& fresh) {
+  dying_.clear();
+  tr_.incident_cells(v, std::back_inserter(dying_));
+  for (CellHandle c : dying_) c->info().id = 0;
+  std::size_t first = fresh.size();
+  tr_.remove_and_give_new_cells(v, std::back_inserter(fresh));
+  hint_ = fresh.size() > first ? fresh[first] : tr_.infinite_cell();
+  fill_caches(fresh.begin() + first, fresh.end());
+}
+
+void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
+  for (auto it = first; it != last; ++it) compute_cell(*it);
+  for (auto it = first; it != last; ++it)
+    for (int i = 0; i < 4; ++i)
+      if (!(*it)->info().facets[i].computed) compute_facet(*it, i);
+}
+
+void RestrictedDelaunay::compute_cell(CellHandle c) {
+  CellInfo& info = c->info();
+  info = CellInfo();
+  info.id = next_cell_id_++;
+  if (tr_.is_infinite(c)) return;
+  for (int k = 0; k < 4; ++k)
+    if (c->vertex(k)->info().dimension == VertexDimension::far) info.has_far_vertex = true;
+  info.orthocenter = robust_traits_.construct_weighted_circumcenter_3_object()(
+      c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+  info.inside = domain_.is_inside(info.orthocenter);
+}
+
+void RestrictedDelaunay::compute_facet(CellHandle c, int i) {
+  CellHandle n = c->neighbor(i);
+  int j = n->index(c);
+  FacetInfo facet;
+  facet.computed = true;
+  bool c_infinite = tr_.is_infinite(c), n_infinite = tr_.is_infinite(n);
+  hits_.clear();
+  if (!c_infinite && !n_infinite) {
+    domain_.intersect(Segment(c->info().orthocenter, n->info().orthocenter), hits_);
+  } else if (c_infinite != n_infinite) {
+    // A convex hull facet (or a facet through the infinite vertex, which has no dual to test).
+    CellHandle finite = c_infinite ? n : c;
+    int opposite = c_infinite ? j : i;
+    CellHandle infinite = c_infinite ? c : n;
+    if (infinite->vertex(infinite->index(finite)) == tr_.infinite_vertex()) {
+      Point a = position(finite->vertex((opposite + 1) % 4));
+      Point b = position(finite->vertex((opposite + 2) % 4));
+      Point d = position(finite->vertex((opposite + 3) % 4));
+      Vector normal = CGAL::cross_product(b - a, d - a);
+      if (normal * (position(finite->vertex(opposite)) - a) > 0) normal = -normal;
+      domain_.intersect(Ray(finite->info().orthocenter, normal), hits_);
+    }
+  }
+  if (!hits_.empty()) {
+    // The farthest hit centers the largest empty surface ball; power distance is the same to
+    // the three facet vertices along the dual edge, so one vertex is enough to compare.
+    const WeightedPoint& apex = c->vertex((i + 1) % 4)->point();
+    std::sort(hits_.begin(), hits_.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+      return std::make_tuple(a.point.x(), a.point.y(), a.point.z(), a.patch) <
+             std::make_tuple(b.point.x(), b.point.y(), b.point.z(), b.patch);
+    });
+    facet.squared_ball_radius = -1;
+    const Point* previous = nullptr;
+    for (const SurfaceHit& hit : hits_) {
+      if (!previous || CGAL::squared_distance(*previous, hit.point) > duplicate_tolerance2_) ++facet.surface_hits;
+      previous = &hit.point;
+      double power = CGAL::squared_distance(hit.point, apex.point()) - apex.weight();
+      if (power > facet.squared_ball_radius) {
+        facet.squared_ball_radius = power;
+        facet.surface_center = hit.point;
+        facet.patch = hit.patch;
+      }
+    }
+  }
+  c->info().facets[i] = facet;
+  n->info().facets[j] = facet;
+}
+
+void RestrictedDelaunay::cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const {
+  WeightedPoint wp(p, 0);
+  RegularTriangulation::Locate_type lt;
+  int li, lj;
+  CellHandle c = tr_.locate(wp, lt, li, lj, hint_);
+  if (lt == RegularTriangulation::VERTEX) return;
+  tr_.find_conflicts(wp, c, CGAL::Emptyset_iterator(), std::back_inserter(cells));
+}
+
+std::pair<VertexHandle, double> RestrictedDelaunay::nearest_power_vertex(const Point& p) const {
+  VertexHandle v = tr_.nearest_power_vertex(p, hint_);
+  return {v, CGAL::squared_distance(p, position(v)) - weight(v)};
+}
+
+bool RestrictedDelaunay::is_edge(VertexHandle a, VertexHandle b) const {
+  CellHandle c;
+  int i, j;
+  return tr_.is_edge(a, b, c, i, j);
+}
+
+bool RestrictedDelaunay::vertex_on_patch(VertexHandle v, int patch) const {
+  const VertexInfo& info = v->info();
+  const Psc& psc = domain_.psc();
+  switch (info.dimension) {
+    case VertexDimension::patch:
+      return info.feature == patch;
+    case VertexDimension::crease: {
+      const std::vector<int>& patches = psc.patches_of_crease(info.feature);
+      return std::binary_search(patches.begin(), patches.end(), patch);
+    }
+    case VertexDimension::corner: {
+      const std::vector<int>& patches = psc.patches_of_vertex(info.feature);
+      return std::binary_search(patches.begin(), patches.end(), patch);
+    }
+    default:
+      return false;
+  }
+}
+
+bool RestrictedDelaunay::is_canonical_side(CellHandle c, int i) const {
+  return c->info().id < c->neighbor(i)->info().id;
+}
+
+}  // namespace fcm

@@ -1,0 +1,59 @@
+#pragma once
+// The regular triangulation with its restriction to the domain (paper 2.4.1): which cells are
+// inside (orthocenter in the domain), which facets are restricted (dual power edge meets the
+// surface) and where their surface Delaunay balls are. The caches live in the cell infos and are
+// filled for every cell an insertion or removal creates, so the refinement reads them for free.
+#include <vector>
+
+#include <CGAL/Robust_weighted_circumcenter_filtered_traits_3.h>
+
+#include "aabb_domain.h"
+#include "geometry_types.h"
+
+namespace fcm {
+
+class RestrictedDelaunay {
+ public:
+  explicit RestrictedDelaunay(const AabbDomain& domain);
+
+  const RegularTriangulation& triangulation() const { return tr_; }
+  const AabbDomain& domain() const { return domain_; }
+
+  // Inserts `p`; returns a null handle when it would be hidden or duplicates a vertex.
+  // The cells created are appended to `fresh`, their caches filled.
+  VertexHandle insert(const WeightedPoint& p, VertexInfo info, std::vector<CellHandle>& fresh);
+  void remove(VertexHandle v, std::vector<CellHandle>& fresh);
+
+  // Cells whose orthosphere `p` (unweighted) is in conflict with: those an insertion would destroy.
+  void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const;
+  // The vertex of least power distance to `p`, and that power distance (< 0: p is inside its ball).
+  std::pair<VertexHandle, double> nearest_power_vertex(const Point& p) const;
+  bool is_edge(VertexHandle a, VertexHandle b) const;
+
+  // Is `v` on `patch`? Crease and corner vertices are on every patch incident to their feature.
+  bool vertex_on_patch(VertexHandle v, int patch) const;
+  // The restricted facets of the triangulation, seen from the cell with the smaller id.
+  bool is_canonical_side(CellHandle c, int i) const;
+
+  std::size_t number_of_vertices() const { return tr_.number_of_vertices(); }
+
+ private:
+  void mark_destroyed_cells(const WeightedPoint& p, CellHandle located);
+  void fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last);
+  void compute_cell(CellHandle c);
+  void compute_facet(CellHandle c, int i);
+
+  const AabbDomain& domain_;
+  RegularTriangulation tr_;
+  // Nearly flat cells (four surface points on a planar patch) have orthocenters that inexact
+  // constructions put anywhere; this functor falls back to exact arithmetic when needed.
+  CGAL::Robust_weighted_circumcenter_filtered_traits_3<Kernel> robust_traits_;
+  std::uint64_t next_cell_id_ = 1;
+  std::uint64_t next_vertex_id_ = 1;
+  double duplicate_tolerance2_;  // two surface hits closer than this are one hit (shared PSC edge)
+  mutable CellHandle hint_;
+  std::vector<SurfaceHit> hits_;
+  std::vector<CellHandle> dying_;
+};
+
+}  // namespace fcm

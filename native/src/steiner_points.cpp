@@ -1,0 +1,60 @@
+#include "steiner_points.h"
+
+namespace fcm {
+namespace {
+
+// The last check every candidate goes through: never insert inside a protecting ball (that would
+// hide the point and could break the protected crease edges) nor closer than min_size to a vertex.
+SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, const Point& p, VertexInfo info) {
+  SteinerPoint result;
+  result.point = p;
+  result.info = info;
+  auto [nearest, power] = rd.nearest_power_vertex(p);
+  if (power < 0 && nearest->info().ball >= 0) {
+    result.action = SteinerAction::refine_protection;
+    result.ball = nearest->info().ball;
+  } else if (power < criteria.min_size * criteria.min_size) {
+    result.action = SteinerAction::skip;
+  } else {
+    result.action = SteinerAction::insert;
+  }
+  return result;
+}
+
+}  // namespace
+
+SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
+  if (assess_facet(rd, criteria, c, i).guarded(criteria)) return SteinerPoint();
+  const FacetInfo& facet = c->info().facets[i];
+  VertexInfo info;
+  info.dimension = VertexDimension::patch;
+  info.feature = facet.patch;
+  return checked(rd, criteria, facet.surface_center, info);
+}
+
+SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c) {
+  const Point& p = c->info().orthocenter;
+  thread_local std::vector<CellHandle> conflicts;
+  conflicts.clear();
+  rd.cells_in_conflict(p, conflicts);
+  // Encroachment: refine the restricted facet with the largest surface ball that contains p.
+  CellHandle encroached_cell;
+  int encroached_index = -1;
+  double largest = -1;
+  for (CellHandle k : conflicts)
+    for (int f = 0; f < 4; ++f) {
+      const FacetInfo& facet = k->info().facets[f];
+      if (facet.restricted() && facet.squared_ball_radius > largest &&
+          CGAL::squared_distance(p, facet.surface_center) < facet.squared_ball_radius) {
+        largest = facet.squared_ball_radius;
+        encroached_cell = k;
+        encroached_index = f;
+      }
+    }
+  if (encroached_index >= 0) return facet_steiner_point(rd, criteria, encroached_cell, encroached_index);
+  VertexInfo info;
+  info.dimension = VertexDimension::interior;
+  return checked(rd, criteria, p, info);
+}
+
+}  // namespace fcm

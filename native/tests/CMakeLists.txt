@@ -1,0 +1,36 @@
+# Test inputs are generated at test time by make_psc.py; check_mesh.py runs fcm-tet on one of them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(PSC_DIR ${CMAKE_CURRENT_BINARY_DIR}/psc)
+
+add_test(NAME make_psc COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/make_psc.py ${PSC_DIR})
+set_tests_properties(make_psc PROPERTIES FIXTURES_SETUP psc_inputs)
+
+function(fcm_check name input)
+  add_test(NAME ${name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
+                   --input ${PSC_DIR}/${input}.mesh --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED psc_inputs TIMEOUT 60)
+endfunction()
+
+# Meshing at max-size ~ 1/5 of the part (and finer for the cube).
+fcm_check(mesh_cube cube --args "--max-size 2")
+fcm_check(mesh_cube_fine cube --args "--max-size 1")
+fcm_check(mesh_long_box long_box --args "--max-size 2")
+fcm_check(mesh_l_prism l_prism --args "--max-size 4")
+fcm_check(mesh_cylinder cylinder --args "--max-size 2")
+fcm_check(limit_reached cube --args "--max-size 0.5 --max-vertices 100" --expect-exit 4 --expect-message "max-vertices")
+
+# Invalid PSC: exit 2, message names the face or edge.
+fcm_check(validate_cube cube --validate)
+fcm_check(bad_open bad_open --validate --expect-exit 2 --expect-message "open")
+fcm_check(bad_flipped bad_flipped --validate --expect-exit 2 --expect-message "triangle 1 of Face5 is flipped")
+fcm_check(bad_self_intersection bad_self_intersection --validate --expect-exit 2 --expect-message "self-intersection")
+fcm_check(bad_untagged bad_untagged --validate --expect-exit 2 --expect-message "no patch tag")
+fcm_check(bad_untagged_crease bad_untagged_crease --args "--max-size 2" --expect-exit 2 --expect-message "not tagged as a crease")
+# Unreadable files and bad parameters: exit 3.
+fcm_check(bad_truncated bad_truncated --args "--max-size 2" --expect-exit 3 --expect-message "truncated")
+fcm_check(bad_nan bad_nan --args "--max-size 2" --expect-exit 3 --expect-message "non-finite")
+fcm_check(bad_index bad_index --args "--max-size 2" --expect-exit 3 --expect-message "vertex 99999")
+fcm_check(bad_negative_count bad_negative_count --args "--max-size 2" --expect-exit 3 --expect-message "negative count")
+fcm_check(bad_max_size cube --args "--max-size -1" --expect-exit 3 --expect-message "max-size")
+fcm_check(missing_file does_not_exist --args "--max-size 2" --expect-exit 3 --expect-message "cannot open")

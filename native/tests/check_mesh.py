@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Runs fcm-tet on one input and checks the outcome (stdlib only).
+
+Valid input: exit 0, STATS present, tets positively oriented, volume within --tolerance of the
+input surface's enclosed volume, boundary closed and outward (its signed volume matches),
+boundary refs = the input patch ids (each patch present), crease refs = input crease ids,
+topology_violations == 0, no orphan vertex.
+Invalid input: --expect-exit N and --expect-message TEXT (found on the ERROR line).
+"""
+import argparse
+import json
+import subprocess
+import sys
+from collections import Counter
+
+
+def read_medit(path):
+    tokens = open(path).read().split()
+    sections, i = {}, 0
+    widths = {"Vertices": 4, "Triangles": 4, "Edges": 3, "Tetrahedra": 5, "Corners": 1}
+    while i < len(tokens):
+        key = tokens[i]
+        i += 1
+        if key in ("MeshVersionFormatted", "Dimension"):
+            i += 1
+        elif key in widths:
+            n, w = int(tokens[i]), widths[key]
+            rows = tokens[i + 1:i + 1 + n * w]
+            sections[key] = [rows[k * w:(k + 1) * w] for k in range(n)]
+            i += 1 + n * w
+        elif key == "End":
+            break
+        else:
+            raise ValueError("unknown section " + key)
+    points = [tuple(map(float, r[:3])) for r in sections.get("Vertices", [])]
+    ints = {k: [tuple(map(int, r)) for r in v] for k, v in sections.items() if k != "Vertices"}
+    return points, ints
+
+
+def det(a, b, c, d):
+    u = [b[k] - a[k] for k in range(3)]
+    v = [c[k] - a[k] for k in range(3)]
+    w = [d[k] - a[k] for k in range(3)]
+    return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0])
+            + u[2] * (v[0] * w[1] - v[1] * w[0]))
+
+
+def surface_volume(points, triangles):
+    o = (0.0, 0.0, 0.0)
+    return sum(det(o, points[a - 1], points[b - 1], points[c - 1]) for a, b, c, _ in triangles) / 6
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.exit(1)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--fcm-tet", required=True)
+    ap.add_argument("--input", required=True)
+    ap.add_argument("--output")
+    ap.add_argument("--args", default="", help="extra fcm-tet options, space separated")
+    ap.add_argument("--tolerance", type=float, default=0.02)
+    ap.add_argument("--expect-exit", type=int, default=0)
+    ap.add_argument("--expect-message", default="")
+    ap.add_argument("--validate", action="store_true")
+    o = ap.parse_args()
+
+    command = [o.fcm_tet] + (["--validate", o.input] if o.validate else [o.input, o.output]) + o.args.split()
+    run = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    if run.returncode != o.expect_exit:
+        fail("exit %d, expected %d\nstdout tail: %s\nstderr: %s"
+             % (run.returncode, o.expect_exit, run.stdout[-500:], run.stderr))
+    if o.expect_exit != 0:
+        error = [l for l in run.stderr.splitlines() if l.startswith("ERROR ")]
+        if len(error) != 1 or o.expect_message not in error[0]:
+            fail("expected one ERROR line containing %r, got %r" % (o.expect_message, run.stderr))
+        print("ok:", error[0])
+        return
+    if o.validate:
+        print("ok: valid")
+        return
+
+    stats_lines = [l for l in run.stdout.splitlines() if l.startswith("STATS ")]
+    if len(stats_lines) != 1:
+        fail("expected one STATS line")
+    stats = json.loads(stats_lines[0][6:])
+    if stats["topology_violations"] != 0:
+        fail("topology_violations = %d" % stats["topology_violations"])
+
+    in_points, in_ints = read_medit(o.input)
+    points, ints = read_medit(o.output)
+    tets, triangles = ints.get("Tetrahedra", []), ints.get("Triangles", [])
+    if not tets:
+        fail("no tetrahedra")
+    volumes = [det(*(points[i - 1] for i in t[:4])) / 6 for t in tets]
+    if min(volumes) <= 0:
+        fail("%d tetrahedra are not positively oriented" % sum(v <= 0 for v in volumes))
+    expected = surface_volume(in_points, in_ints["Triangles"])
+    volume = sum(volumes)
+    if abs(volume - expected) > o.tolerance * expected:
+        fail("volume %.6g, expected %.6g" % (volume, expected))
+    boundary_volume = surface_volume(points, triangles)
+    if abs(boundary_volume - volume) > 1e-6 * volume:
+        fail("boundary is not the outward boundary of the tets (%.6g vs %.6g)" % (boundary_volume, volume))
+    edge_use = Counter()
+    for a, b, c, _ in triangles:
+        for e in ((a, b), (b, c), (c, a)):
+            edge_use[tuple(sorted(e))] += 1
+    if any(n != 2 for n in edge_use.values()):
+        fail("boundary is not a closed 2-manifold")
+    patches = {t[3] for t in in_ints["Triangles"]}
+    if {t[3] for t in triangles} != patches:
+        fail("boundary patch ids %s, input has %s" % (sorted({t[3] for t in triangles}), sorted(patches)))
+    creases = {e[2] for e in in_ints["Edges"]}
+    if {e[2] for e in ints.get("Edges", [])} != creases:
+        fail("crease ids %s, input has %s" % (sorted({e[2] for e in ints.get("Edges", [])}), sorted(creases)))
+    used = {i for t in tets for i in t[:4]}
+    if len(used) != len(points):
+        fail("%d orphan vertices" % (len(points) - len(used)))
+    print("ok: %d tets, volume %.6g (expected %.6g), min dihedral %.2f, %.3f s"
+          % (len(tets), volume, expected, stats["min_dihedral"], stats["time_total"]))
+
+
+if __name__ == "__main__":
+    main()
