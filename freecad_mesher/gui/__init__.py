@@ -1,2 +1,3 @@
-"""GUI layer: commands and the view provider. Imported by InitGui.Initialize() only."""
+"""GUI layer: commands, task panel, quality report, view provider. Imported by InitGui.Initialize()
+and, for the FEM workbench's toolbar, by freecad_mesher.gui.register."""
 from .commands import COMMANDS, register_commands  # noqa: F401

@@ -1,4 +1,9 @@
-"""View provider of the mesh object: FreeCAD's FEM mesh display with our icon."""
+"""View provider of the mesh object: FreeCAD's FEM mesh display with our icon; double-click (or
+Edit in the context menu) opens the task panel, as FreeCAD's own mesh objects do."""
+import FreeCAD
+import FreeCADGui
+from PySide import QtGui
+
 from ..app import mesh_object
 from .resources import icon
 
@@ -10,10 +15,51 @@ class ViewProviderInterleavedMesh:
     def attach(self, view_object):
         self.ViewObject = view_object
         self.Object = view_object.Object
+        self.panel = None
+        # Set by the command that made the object, so that Cancel before any mesh removes it.
+        self.created_by_command = False
 
     def getIcon(self):
         return icon("mesh_interleaved.svg")
 
+    def setEdit(self, view_object, mode=0):
+        if mode != 0:
+            return None  # other edit modes (Transform, ...) stay FreeCAD's
+        from .task_panel import MeshTaskPanel
+
+        created, self.created_by_command = getattr(self, "created_by_command", False), False
+        self.panel = MeshTaskPanel(view_object.Object, created=created)
+        view_object.show()
+        FreeCADGui.Control.showDialog(self.panel)
+        return True
+
+    def unsetEdit(self, view_object, mode=0):
+        if mode != 0:
+            return None
+        panel, self.panel = getattr(self, "panel", None), None
+        if panel is not None and panel.running:
+            panel.stop()  # the dialog is closed from outside (document closed, another edit)
+        FreeCADGui.Control.closeDialog()
+        return True
+
+    def doubleClicked(self, view_object):
+        document = FreeCADGui.getDocument(view_object.Object.Document.Name)
+        if document.getInEdit() is not None or FreeCADGui.Control.activeDialog():
+            FreeCAD.Console.PrintError("Close the open task dialog first, then double-click the mesh again\n")
+            return True
+        document.setEdit(view_object.Object.Name)
+        return True
+
+    def setupContextMenu(self, view_object, menu):
+        edit = QtGui.QAction(QtGui.QIcon(icon("mesh_interleaved.svg")), "Edit mesh parameters", menu)
+        edit.triggered.connect(lambda: self.doubleClicked(view_object))
+        menu.addAction(edit)
+        if view_object.Object.FemMesh.VolumeCount:
+            report = QtGui.QAction(QtGui.QIcon(icon("quality_report.svg")), "Mesh quality report", menu)
+            report.triggered.connect(lambda: _show_report(view_object.Object))
+            menu.addAction(report)
+
+    # Both pickling protocols: FreeCAD 0.20 calls __getstate__, 1.x calls dumps.
     def __getstate__(self):
         return None
 
@@ -25,6 +71,11 @@ class ViewProviderInterleavedMesh:
 
     def loads(self, state):
         return None
+
+
+def _show_report(obj):
+    from .quality_dialog import show_quality_report
+    show_quality_report(obj)
 
 
 mesh_object.register_view_provider(ViewProviderInterleavedMesh)

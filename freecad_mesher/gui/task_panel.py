@@ -1,0 +1,349 @@
+"""The task panel of a mesh object: parameters with units, Apply / OK / Cancel, progress, log.
+
+Apply writes the parameters into the object (as doCommand lines, so the console and a macro show
+them), then meshes in a worker thread (MeshingJob); a QTimer polls it, feeds the progress bar,
+the elapsed time and the log, and stores the mesh in the main thread when it is done. Stop (and
+Cancel while meshing) kills the mesher at once and leaves the previous mesh and parameters as they
+were. The object re-meshes on Apply only, never on recompute or OK, like FreeCAD's own meshes.
+"""
+import FreeCAD
+import FreeCADGui
+from PySide import QtCore, QtGui
+
+from ..app import api, preferences
+from ..core.errors import InvalidParameterError, MeshingCancelledError, MeshingError
+from ..core.parameters import MeshParameters
+from . import mesh_quality
+from .histogram import histogram_pixmap
+from .meshing_job import MeshingJob
+from .resources import icon, ui_file
+
+POLL_MS = 100
+# Progress lines of one phase are logged at most this often (the bar shows every one).
+_LOG_INTERVAL_S = 0.5
+_LOG_LINES = 2000
+_ERROR_COLOR = "#b00020"
+
+# Properties the panel edits: (property, widget, kind).
+_FIELDS = (
+    ("MaxSize", "max_size", "length"),
+    ("MinSize", "min_size", "length"),
+    ("FacetDistance", "facet_distance", "length"),
+    ("FacetRadiusEdge", "facet_radius_edge", "float"),
+    ("RadiusEdgeRatio", "radius_edge_ratio", "float"),
+    ("ElementOrder", "element_order", "choice"),
+    ("Seed", "seed", "int"),
+)
+
+
+class MeshTaskPanel:
+    def __init__(self, mesh_obj, created=False):
+        self.obj = mesh_obj
+        self.created = created  # a Cancel before any mesh removes the object again
+        self.job = None
+        self._applied_once = False
+        self._saved_properties = None
+        self._last_logged = {}
+        self.quality = None
+        self.form = FreeCADGui.PySideUic.loadUi(ui_file("mesh_interleaved.ui"))
+        self.form.setWindowIcon(QtGui.QIcon(icon("mesh_interleaved.svg")))
+        self.form.log.setMaximumBlockCount(_LOG_LINES)
+        self.form.stop_button.clicked.connect(self.stop)
+        self.form.quality_button.clicked.connect(self.show_quality_report)
+        self.form.highlight_button.toggled.connect(self.toggle_highlight)
+        self.timer = QtCore.QTimer()
+        self.timer.setInterval(POLL_MS)
+        self.timer.timeout.connect(self.poll)
+        shape = getattr(mesh_obj, "Shape", None)
+        self.form.part_label.setText(f"Part: {shape.Label if shape is not None else '(none)'}")
+        self.load_properties()
+        self.show_result()
+
+    # -- the task dialog protocol ---------------------------------------------------------
+    def getStandardButtons(self):
+        buttons = QtGui.QDialogButtonBox
+        return int(buttons.Ok | buttons.Apply | buttons.Cancel)
+
+    def clicked(self, button):
+        if button == QtGui.QDialogButtonBox.Apply:
+            self.apply()
+
+    def accept(self):
+        if self.running:
+            self.log("Still meshing: press Stop, or wait until it is done.", _ERROR_COLOR)
+            return False
+        try:
+            changed = self.changed_values()
+        except InvalidParameterError as error:
+            self.log(str(error), _ERROR_COLOR)
+            return False
+        if changed:
+            self.obj.Document.openTransaction(f"Edit {self.obj.Label}")
+            self.emit_properties(changed)
+            self.obj.Document.commitTransaction()
+        if changed and self.obj.FemMesh.VolumeCount:
+            FreeCAD.Console.PrintWarning(
+                f"{self.obj.Label}: parameters changed but not meshed (the object re-meshes on "
+                f"Apply only); run freecad_mesher.remesh(App.ActiveDocument.{self.obj.Name})\n")
+        self._close()
+        return True
+
+    def reject(self):
+        if self.running:
+            self.stop()
+        self._close()
+        if self.created and not self._applied_once and self.obj.FemMesh.VolumeCount == 0:
+            FreeCADGui.doCommand(f"App.ActiveDocument.removeObject({self.obj.Name!r})")
+        return True
+
+    def _close(self):
+        self.timer.stop()
+        document = FreeCADGui.getDocument(self.obj.Document.Name)
+        if document is not None and document.getInEdit() is not None:
+            document.resetEdit()
+
+    # -- parameters ------------------------------------------------------------------------
+    def load_properties(self):
+        for prop, widget_name, kind in _FIELDS:
+            widget = getattr(self.form, widget_name)
+            value = getattr(self.obj, prop)
+            if kind == "length":
+                widget.setProperty("value", value)
+            elif kind == "float":
+                widget.setValue(float(value))
+            elif kind == "choice":
+                widget.setCurrentIndex(max(0, widget.findText(value)))
+            else:
+                widget.setValue(int(value))
+
+    def widget_values(self):
+        """{property: value} as the widgets show them; lengths in mm."""
+        values = {}
+        for prop, widget_name, kind in _FIELDS:
+            widget = getattr(self.form, widget_name)
+            if kind == "length":
+                values[prop] = widget.property("value").getValueAs("mm").Value
+            elif kind == "float":
+                values[prop] = widget.value()
+            elif kind == "choice":
+                values[prop] = widget.currentText()
+            else:
+                values[prop] = widget.value()
+        return values
+
+    def validate(self, values):
+        """The core's own checks, before anything touches the document."""
+        MeshParameters(
+            max_size=values["MaxSize"], element_order=values["ElementOrder"],
+            min_size=values["MinSize"] or None, facet_distance=values["FacetDistance"] or None,
+            facet_radius_edge=values["FacetRadiusEdge"], radius_edge_ratio=values["RadiusEdgeRatio"],
+            seed=values["Seed"])
+
+    def changed_values(self):
+        """{property: value} of the widgets that differ from the object, validated first."""
+        values = self.widget_values()
+        self.validate(values)
+        current = self.property_values()
+        return {prop: value for prop, value in values.items() if value != current[prop]}
+
+    def emit_properties(self, changed):
+        """Set the properties through doCommand lines, as a macro would."""
+        target = f"App.ActiveDocument.{self.obj.Name}"
+        for prop, value in changed.items():
+            FreeCADGui.doCommand(f"{target}.{prop} = {_literal(prop, value)}")
+
+    def property_values(self):
+        return {prop: _plain(getattr(self.obj, prop)) for prop, _, _ in _FIELDS}
+
+    def restore_properties(self, values):
+        for prop, value in values.items():
+            if _plain(getattr(self.obj, prop)) != value:
+                setattr(self.obj, prop, value)
+
+    # -- meshing ---------------------------------------------------------------------------
+    @property
+    def running(self):
+        return self.job is not None
+
+    def apply(self):
+        if self.running:
+            self.log("Already meshing; press Stop first to start again.")
+            return
+        self.form.log.clear()
+        self._last_logged = {}
+        try:
+            changed = self.changed_values()
+        except InvalidParameterError as error:
+            self.set_status("Not meshed: a parameter is out of range.")
+            self.log(str(error), _ERROR_COLOR)
+            return
+        self._saved_properties = self.property_values()
+        self.obj.Document.openTransaction(f"Mesh {self.obj.Label}")
+        self.emit_properties(changed)
+        executable = preferences.apply_executable_preference()
+        _emit_script_line(f"freecad_mesher.remesh(App.ActiveDocument.{self.obj.Name})")
+        self.log(f"Meshing {self.obj.Shape.Label if self.obj.Shape else '?'} "
+                 f"({', '.join(changed) or 'parameters unchanged'})"
+                 + (f" with {executable}" if executable else ""))
+        self.job = MeshingJob(self.obj).start()
+        self.set_busy(True)
+        self.timer.start()
+
+    def stop(self):
+        """Kill the mesher and give control back at once; the worker winds down on its own and
+        whatever it still returns is dropped."""
+        if not self.running:
+            return
+        self.job.cancel()
+        self.finish(MeshingCancelledError("stopped; the previous mesh is kept as it was"))
+
+    def poll(self):
+        if not self.running:
+            self.timer.stop()
+            return
+        job = self.job
+        for seconds, phase, done, total, text in job.events():
+            self.show_progress(seconds, phase, done, total, text)
+        self.form.elapsed_label.setText(f"{job.elapsed:.1f} s")
+        if job.finished:
+            self.finish(job.error)
+
+    def finish(self, error):
+        job, self.job = self.job, None
+        self.timer.stop()
+        self.set_busy(False)
+        elapsed = job.elapsed
+        self.form.elapsed_label.setText(f"{elapsed:.1f} s")
+        document = self.obj.Document
+        if error is None:
+            try:
+                api.store_mesh(self.obj, job.result)
+            except MeshingError as store_error:
+                error = store_error
+            else:
+                document.commitTransaction()
+                self._applied_once = True
+                self.form.progress.setRange(0, 1)
+                self.form.progress.setValue(1)
+                self.set_status(f"Meshed in {elapsed:.1f} s.")
+                self.log(f"Done: {job.result.quality.summary()}")
+                self.show_result()
+                return
+        document.abortTransaction()
+        if self._saved_properties is not None:
+            self.restore_properties(self._saved_properties)
+        self.form.progress.setRange(0, 1)
+        self.form.progress.setValue(0)
+        if isinstance(error, MeshingCancelledError):
+            self.set_status("Stopped; the previous mesh is kept.")
+            self.log(f"Stopped after {elapsed:.1f} s; the previous mesh and parameters are kept.")
+            FreeCAD.Console.PrintMessage(f"{self.obj.Label}: meshing stopped, previous mesh kept\n")
+        else:
+            kind = type(error).__name__
+            self.set_status(f"Failed ({kind}); the previous mesh is kept.")
+            self.log(f"{kind}: {error}", _ERROR_COLOR)
+            FreeCAD.Console.PrintError(f"{self.obj.Label}: {kind}: {error}\n")
+
+    def show_progress(self, seconds, phase, done, total, text):
+        bar = self.form.progress
+        if total > 0:
+            bar.setRange(0, total)
+            bar.setValue(min(done, total))
+        else:
+            bar.setRange(0, 0)  # busy indicator: the phase does not know its length
+        bar.setFormat(f"{phase} %p%")
+        self.set_status(f"{phase}: {text}" if text else phase)
+        last = self._last_logged.get(phase)
+        if last is None or seconds - last >= _LOG_INTERVAL_S or (total and done >= total):
+            self._last_logged[phase] = seconds
+            self.log(f"{phase} {done}/{total} {text}".rstrip(), seconds=seconds)
+
+    def set_busy(self, busy):
+        self.form.parameters_group.setEnabled(not busy)
+        self.form.stop_button.setEnabled(busy)
+        if busy:
+            self.form.progress.setRange(0, 0)
+            self.set_status("Meshing…")
+            QtGui.QApplication.setOverrideCursor(QtCore.Qt.BusyCursor)
+        else:
+            QtGui.QApplication.restoreOverrideCursor()
+
+    def set_status(self, text):
+        self.form.status_label.setText(text)
+
+    def log(self, text, color=None, seconds=None):
+        if seconds is None:
+            seconds = self.job.elapsed if self.job is not None else 0.0
+        escaped = _escape(text)
+        line = f'<span style="color:#1f5fa8">{seconds:6.1f} s</span>  '
+        line += f'<span style="color:{color}">{escaped}</span>' if color else escaped
+        self.form.log.appendHtml(line)
+
+    # -- result ----------------------------------------------------------------------------
+    def show_result(self):
+        femmesh = self.obj.FemMesh
+        self.quality = mesh_quality.tet_quality(femmesh) if femmesh.VolumeCount else None
+        has_mesh = self.quality is not None
+        self.form.quality_button.setEnabled(has_mesh)
+        self.form.highlight_button.setEnabled(has_mesh)
+        if self.form.highlight_button.isChecked():
+            self.form.highlight_button.setChecked(False)
+        if not has_mesh:
+            self.form.summary_label.setText("No mesh yet: set the parameters and press Apply.")
+            self.form.histogram_label.clear()
+            return
+        report = self.quality.report
+        self.form.summary_label.setText(
+            f"{femmesh.NodeCount} nodes, {femmesh.VolumeCount} tetrahedra ({self.obj.ElementOrder} "
+            f"order). Dihedral angles {report.min_dihedral:.1f}° to {report.max_dihedral:.1f}°; "
+            f"under 5/10/15°: {report.tets_under_5}/{report.tets_under_10}/{report.tets_under_15} "
+            f"tets; radius ratio min {report.min_radius_ratio:.3f}, mean "
+            f"{report.mean_radius_ratio:.3f}.")
+        self.form.histogram_label.setPixmap(histogram_pixmap(report.dihedral_histogram, width_px=340,
+                                                             height_px=170))
+
+    def toggle_highlight(self, on):
+        view_object = self.obj.ViewObject
+        if view_object is None or self.quality is None:
+            return
+        if on:
+            count = mesh_quality.highlight_worst(view_object, self.quality)
+            self.log(f"{count} tetrahedra under 15° highlighted in the 3D view.")
+        else:
+            mesh_quality.clear_highlight(view_object)
+
+    def show_quality_report(self):
+        from .quality_dialog import show_quality_report
+        show_quality_report(self.obj)
+
+
+def _plain(value):
+    """Property value as the widgets give it: lengths in mm, the rest as is."""
+    if isinstance(value, FreeCAD.Units.Quantity):
+        return value.getValueAs("mm").Value
+    return value
+
+
+def _literal(prop, value):
+    """Python source of a property value for a doCommand line (lengths with their unit)."""
+    if isinstance(value, float) and prop in ("MaxSize", "MinSize", "FacetDistance"):
+        return repr(f"{value:.12g} mm")
+    return repr(value)
+
+
+def _escape(text):
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _emit_script_line(line):
+    """Show the scripting equivalent of what the worker thread is doing.
+
+    FreeCAD 1.0 records a line in the macro without running it (doCommandSkip); 0.20 lacks
+    that, so the line goes to the report view there.
+    """
+    FreeCADGui.addModule("freecad_mesher")
+    record = getattr(FreeCADGui, "doCommandSkip", None)
+    if record is not None:
+        record(line)
+    else:
+        FreeCAD.Console.PrintMessage(f"{line}  # run by the task panel in a worker thread\n")
