@@ -4,6 +4,10 @@
 #include <cmath>
 
 namespace fcm {
+namespace {
+// 6 x volume / longest edge^3 is 0.71 for the regular tetrahedron; below this a cell is flat.
+constexpr double kFlatVolume = 1e-3;
+}  // namespace
 
 Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
   const FacetInfo& facet = c->info().facets[i];
@@ -51,10 +55,17 @@ Assessment assess_cell(const Criteria& criteria, CellHandle c) {
       longest2 = std::max(longest2, e2);
     }
   result.shortest_edge = std::sqrt(shortest2);
+  // Four (nearly) coplanar vertices, e.g. cocircular samples of two parallel circular creases:
+  // the weights can make such a cell look round in the power metric, so test it unweighted.
+  double volume6 = std::abs(CGAL::determinant(position(c->vertex(1)) - position(c->vertex(0)),
+                                              position(c->vertex(2)) - position(c->vertex(0)),
+                                              position(c->vertex(3)) - position(c->vertex(0))));
   if (info.has_far_vertex || longest2 > CGAL::square(criteria.max_size))
     result.defect = Defect::size;
   else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
     result.defect = Defect::shape;
+  else if (volume6 < kFlatVolume * longest2 * std::sqrt(longest2))
+    result.defect = Defect::flat;
   return result;
 }
 

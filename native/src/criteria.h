@@ -13,7 +13,7 @@ struct Criteria {
   double cell_radius_edge;
 };
 
-enum class Defect { none, size, approximation, shape, topology };
+enum class Defect { none, size, approximation, shape, topology, flat };
 
 struct Assessment {
   Defect defect = Defect::none;

@@ -4,9 +4,10 @@
 //   - consecutive balls overlap (r_a + r_b > chord),
 //   - balls that are not consecutive do not intersect,
 //   - a ball does not reach a patch or a crease it does not lie on.
-// Radii start at 0.6 x the local spacing (0.5 < 0.6 keeps consecutive balls overlapping on a
-// straight crease, 0.6 < cos(45 deg) keeps every other ball disjoint down to 4 samples per
-// circle) and shrink where clearance demands; a segment whose balls stop overlapping is split.
+// Radii start at 0.6 x the longer adjacent spacing, so consecutive balls always overlap
+// (0.6 + 0.6 > 1); with adjacent segments graded within 1.5x, every other ball stays disjoint
+// (0.6 x 1.5 < 1) on a straight crease and down to 4 samples per circle. Radii then shrink where
+// clearance demands; a segment whose balls stop overlapping is split.
 #include "protecting_balls.h"
 
 #include <algorithm>
@@ -17,7 +18,21 @@ namespace fcm {
 namespace {
 constexpr double kSpacingToRadius = 0.6;
 constexpr double kClearance = 0.9;      // keep 10 % distance from foreign features
-constexpr double kMinimalOverlap = 1.05;  // r_a + r_b >= 1.05 chord
+constexpr double kMinimalOverlap = 1.02;  // r_a + r_b >= 1.02 chord
+constexpr double kCornerReach = 0.85;
+constexpr double kMaxReach = 0.95;  // a ball never reaches a neighbour's center (it would hide it)
+constexpr double kGrading = 1.5;          // max length ratio of adjacent segments of a chain
+
+// Length of the shorter neighbour of segment k (the chain wraps around when it is a loop
+// without corner); infinite when it has none.
+double shortest_adjacent_segment(const CreaseProtection::Chain& chain, std::size_t k, bool wraps) {
+  std::size_t segments = chain.arc.size() - 1;
+  auto length = [&](std::size_t j) { return chain.arc[j + 1] - chain.arc[j]; };
+  double shortest = HUGE_VAL;
+  if (k > 0 || wraps) shortest = std::min(shortest, length(k > 0 ? k - 1 : segments - 1));
+  if (k + 1 < segments || wraps) shortest = std::min(shortest, length(k + 1 < segments ? k + 1 : 0));
+  return shortest;
+}
 
 double distance(const Point& a, const Point& b) { return std::sqrt(CGAL::squared_distance(a, b)); }
 }  // namespace
@@ -117,10 +132,18 @@ void CreaseProtection::compute_radii() {
     }
   for (std::size_t i = 0; i < balls_.size(); ++i) {
     ProtectingBall& ball = balls_[i];
-    double spacing = HUGE_VAL;
-    for (int n : neighbours_[i]) spacing = std::min(spacing, distance(ball.center, balls_[n].center));
-    double r = neighbours_[i].empty() ? 0.5 * max_size_ : kSpacingToRadius * spacing;  // isolated corner
     bool corner = ball.dimension == VertexDimension::corner;
+    double longest = 0, shortest = HUGE_VAL;
+    for (int n : neighbours_[i]) {
+      longest = std::max(longest, distance(ball.center, balls_[n].center));
+      shortest = std::min(shortest, distance(ball.center, balls_[n].center));
+    }
+    // A corner ball reaches almost to its nearest neighbour: where creases meet at an acute
+    // angle, the first samples must stay small (they face each other), and a large corner ball
+    // still overlaps them.
+    double r = neighbours_[i].empty() ? 0.5 * max_size_
+               : corner               ? kCornerReach * shortest
+                                      : kSpacingToRadius * longest;
     const std::vector<int>& own_patches =
         corner ? psc_.patches_of_vertex(ball.feature) : psc_.patches_of_crease(ball.feature);
     r = std::min(r, kClearance * domain_.distance_to_other_patches(ball.center, r / kClearance, own_patches));
@@ -150,6 +173,37 @@ void CreaseProtection::compute_radii() {
     }
   }
   for (std::size_t i = 0; i < balls_.size(); ++i) balls_[i].radius *= factor[i];
+  grow_to_overlap();
+}
+
+// A ball shrunk by a conflict (typically the first sample next to an acute corner, facing the
+// first sample of the other crease) may stop overlapping its neighbour; growing the neighbour
+// instead of splitting, when it has room, avoids an endless cascade of splits toward the corner.
+void CreaseProtection::grow_to_overlap() {
+  for (const Chain& chain : chains_)
+    for (std::size_t k = 0; k + 1 < chain.balls.size(); ++k) {
+      int a = chain.balls[k], b = chain.balls[k + 1];
+      double chord = distance(balls_[a].center, balls_[b].center);
+      if (balls_[a].radius + balls_[b].radius >= kMinimalOverlap * chord) continue;
+      int big = balls_[a].radius >= balls_[b].radius ? a : b;
+      int small = big == a ? b : a;
+      double wanted = kMinimalOverlap * chord - balls_[small].radius;
+      if (wanted < kMaxReach * chord && fits(big, wanted)) balls_[big].radius = wanted;
+    }
+}
+
+bool CreaseProtection::fits(int ball, double radius) const {
+  const ProtectingBall& b = balls_[ball];
+  for (std::size_t j = 0; j < balls_.size(); ++j)
+    if (!adjacent(ball, static_cast<int>(j)) &&
+        distance(b.center, balls_[j].center) * kClearance < radius + balls_[j].radius)
+      return false;
+  bool corner = b.dimension == VertexDimension::corner;
+  const std::vector<int>& own_patches = corner ? psc_.patches_of_vertex(b.feature) : psc_.patches_of_crease(b.feature);
+  std::vector<int> own_creases = corner ? corner_creases_[b.feature] : std::vector<int>{b.feature};
+  double reach = radius / kClearance;
+  return domain_.distance_to_other_patches(b.center, reach, own_patches) >= reach &&
+         domain_.distance_to_other_creases(b.center, reach, own_creases) >= reach;
 }
 
 std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
@@ -160,7 +214,8 @@ std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
     for (std::size_t k = 0; k + 1 < chain.balls.size(); ++k) {
       const ProtectingBall& a = balls_[chain.balls[k]];
       const ProtectingBall& b = balls_[chain.balls[k + 1]];
-      bool needed = chain.arc[k + 1] - chain.arc[k] > max_size_ * (1 + 1e-9) ||
+      double length = chain.arc[k + 1] - chain.arc[k];
+      bool needed = length > max_size_ * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) ||
                     a.radius + b.radius < kMinimalOverlap * distance(a.center, b.center) ||
                     chord_error(static_cast<int>(i), static_cast<int>(k)) > max_chord_error_;
       if (!needed) continue;

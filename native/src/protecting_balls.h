@@ -50,6 +50,8 @@ class CreaseProtection {
   // Radii from spacing and clearance, then the splits they call for, until stable.
   void settle();
   void compute_radii();
+  void grow_to_overlap();
+  bool fits(int ball, double radius) const;  // no conflict with non-adjacent balls or foreign features
   // Segments (chain, k) to split: too long, too far from the polyline, or whose balls no longer overlap.
   std::vector<std::pair<int, int>> splits_needed();
   std::vector<int> apply_splits(std::vector<std::pair<int, int>> splits);

@@ -45,14 +45,15 @@ void Refinement::enqueue_all() {
   }
 }
 
-void Refinement::insert(const SteinerPoint& steiner) {
+bool Refinement::insert(const SteinerPoint& steiner) {
   fresh_.clear();
   if (rd_.insert(WeightedPoint(steiner.point, 0), steiner.info, fresh_) == VertexHandle()) {
     ++skipped_guard_;
-    return;
+    return false;
   }
   ++insertions_;
   enqueue(fresh_);
+  return true;
 }
 
 bool Refinement::reprotect(const std::vector<int>& changed_balls) {
@@ -86,16 +87,25 @@ void Refinement::process(const Task& task) {
     if (!c->info().inside || !assess_cell(criteria_, c).bad()) return;
     steiner = cell_steiner_point(rd_, criteria_, c);
   }
+  bool changed = false;
   switch (steiner.action) {
     case SteinerAction::insert:
-      insert(steiner);
+      changed = insert(steiner);
       break;
     case SteinerAction::refine_protection:
-      if (!reprotect(protection_.refine_around(steiner.ball))) ++skipped_protection_guard_;
+      changed = reprotect(protection_.refine_around(steiner.ball));
+      if (!changed) ++skipped_protection_guard_;
       break;
     case SteinerAction::skip:
       ++skipped_guard_;
       break;
+  }
+  // A redirected point (encroached facet, protection) may leave the element in place: requeue it.
+  if (changed && c->info().id == task.cell_id) {
+    if (task.facet >= 0)
+      consider_facet(c, task.facet);
+    else
+      consider_cell(c);
   }
 }
 

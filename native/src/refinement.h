@@ -39,7 +39,7 @@ class Refinement {
   void consider_facet(CellHandle c, int i);
   void consider_cell(CellHandle c);
   void process(const Task& task);
-  void insert(const SteinerPoint& steiner);
+  bool insert(const SteinerPoint& steiner);  // false if the point was hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
   // Splits the protection where two consecutive balls are not joined by an edge; true if it did.

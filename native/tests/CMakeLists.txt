@@ -18,6 +18,8 @@ fcm_check(mesh_cube_fine cube --args "--max-size 1")
 fcm_check(mesh_long_box long_box --args "--max-size 2")
 fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
+fcm_check(mesh_wedge wedge --args "--max-size 2")
+fcm_check(mesh_plate plate --args "--max-size 2")
 fcm_check(limit_reached cube --args "--max-size 0.5 --max-vertices 100" --expect-exit 4 --expect-message "max-vertices")
 
 # Invalid PSC: exit 2, message names the face or edge.

@@ -2,7 +2,8 @@
 """Writes tagged PSC test inputs (MEDIT .mesh, README input format) for fcm-tet.
 
 Good parts: cube, long box, L-shaped prism (reflex crease), cylinder (closed circular creases and
-a seam crease with the side patch on both sides, tagged like FreeCAD's Part cylinder).
+a seam crease with the side patch on both sides, tagged like FreeCAD's Part cylinder), wedge
+(acute 30-degree crease), thin plate (creases closer than max-size).
 Bad parts: open, flipped, self-intersecting, untagged, untagged crease, truncated, NaN, bad index,
 negative count.  Usage: make_psc.py OUTDIR
 """
@@ -57,12 +58,41 @@ def steps(a, b, n):
     return [a + (b - a) * k / n for k in range(n + 1)]
 
 
+def extrude_sides(psc, polygon, height, divisions, layers):
+    """Side faces, creases and corners of a prism over a counter-clockwise polygon whose edge e is
+    split in divisions[e]. Tags: side faces 1..n, bottom n+1, top n+2 (caps are the caller's);
+    edges: bottom 1..n, top n+1..2n, vertical 2n+1..3n; vertices: bottom 1..n, top n+1..2n."""
+    n = len(polygon)
+    zs = steps(0.0, height, layers)
+    for e, ((x0, y0), (x1, y1)) in enumerate(zip(polygon, polygon[1:] + polygon[:1])):
+        m = divisions[e]
+        us = list(zip(steps(x0, x1, m), steps(y0, y1, m)))
+        for k in range(m):
+            for l in range(layers):
+                (ax, ay), (bx, by) = us[k], us[k + 1]
+                psc.quad(psc.vertex(ax, ay, zs[l]), psc.vertex(bx, by, zs[l]),
+                         psc.vertex(bx, by, zs[l + 1]), psc.vertex(ax, ay, zs[l + 1]), e + 1)
+        psc.crease([psc.vertex(x, y, 0.0) for x, y in us], e + 1)
+        psc.crease([psc.vertex(x, y, height) for x, y in us], n + e + 1)
+        psc.crease([psc.vertex(x0, y0, z) for z in zs], 2 * n + e + 1)
+    for k, (x, y) in enumerate(polygon):
+        psc.corner(psc.vertex(x, y, 0.0), k + 1)
+        psc.corner(psc.vertex(x, y, height), n + k + 1)
+
+
+def cap(psc, corners, z, patch, up):
+    """Triangle or quad (corners given as grid points) emitted for the bottom (-z) or top cap."""
+    q = [psc.vertex(x, y, z) for x, y in corners]
+    if len(q) == 3:
+        psc.triangle(*(q if up else q[::-1]), patch)
+    else:
+        psc.quad(*(q if up else q[::-1]), patch)
+
+
 def prism(polygon, height, cell):
-    """Extrudes a counter-clockwise rectilinear polygon whose coordinates are multiples of `cell`.
-    Tags: side faces 1..n (one per polygon edge), bottom n+1, top n+2; edges: bottom 1..n,
-    top n+1..2n, vertical 2n+1..3n; vertices: bottom 1..n, top n+1..2n."""
+    """Extrudes a counter-clockwise rectilinear polygon whose coordinates are multiples of `cell`;
+    the caps are a lattice of cells. Tags as extrude_sides."""
     psc, n = Psc(), len(polygon)
-    layers = max(2, round(height / cell))
     xs, ys = [p[0] for p in polygon], [p[1] for p in polygon]
     nx, ny = round((max(xs) - min(xs)) / cell), round((max(ys) - min(ys)) / cell)
 
@@ -76,27 +106,34 @@ def prism(polygon, height, cell):
     for i in range(nx):
         for j in range(ny):
             x0, y0 = min(xs) + i * cell, min(ys) + j * cell
-            if not inside(x0 + cell / 2, y0 + cell / 2):
-                continue
-            for z, patch, up in ((0.0, n + 1, False), (height, n + 2, True)):
-                q = [psc.vertex(x0, y0, z), psc.vertex(x0 + cell, y0, z),
-                     psc.vertex(x0 + cell, y0 + cell, z), psc.vertex(x0, y0 + cell, z)]
-                psc.quad(*(q if up else q[::-1]), patch)
-    zs = steps(0.0, height, layers)
-    for e, ((x0, y0), (x1, y1)) in enumerate(zip(polygon, polygon[1:] + polygon[:1])):
-        m = round(math.hypot(x1 - x0, y1 - y0) / cell)
-        us = list(zip(steps(x0, x1, m), steps(y0, y1, m)))
-        for k in range(m):
-            for l in range(layers):
-                (ax, ay), (bx, by) = us[k], us[k + 1]
-                psc.quad(psc.vertex(ax, ay, zs[l]), psc.vertex(bx, by, zs[l]),
-                         psc.vertex(bx, by, zs[l + 1]), psc.vertex(ax, ay, zs[l + 1]), e + 1)
-        psc.crease([psc.vertex(x, y, 0.0) for x, y in us], e + 1)
-        psc.crease([psc.vertex(x, y, height) for x, y in us], n + e + 1)
-        psc.crease([psc.vertex(x0, y0, z) for z in zs], 2 * n + e + 1)
-    for k, (x, y) in enumerate(polygon):
-        psc.corner(psc.vertex(x, y, 0.0), k + 1)
-        psc.corner(psc.vertex(x, y, height), n + k + 1)
+            if inside(x0 + cell / 2, y0 + cell / 2):
+                square = [(x0, y0), (x0 + cell, y0), (x0 + cell, y0 + cell), (x0, y0 + cell)]
+                cap(psc, square, 0.0, n + 1, False)
+                cap(psc, square, height, n + 2, True)
+    divisions = [round(math.hypot(x1 - x0, y1 - y0) / cell)
+                 for (x0, y0), (x1, y1) in zip(polygon, polygon[1:] + polygon[:1])]
+    extrude_sides(psc, polygon, height, divisions, max(2, round(height / cell)))
+    return psc
+
+
+def wedge(angle_degrees, length, height, n=8, layers=4):
+    """Triangular prism with an acute crease of `angle_degrees` along z at the origin; the caps
+    are a barycentric grid with n divisions per edge."""
+    psc = Psc()
+    a, b, c = (0.0, 0.0), (length, 0.0), (length, length * math.tan(math.radians(angle_degrees)))
+
+    def grid(i, j):  # point i/n along a->b, then j/n of the way towards c
+        return (a[0] + (i * (b[0] - a[0]) + j * (c[0] - b[0])) / n, a[1] + (i * (b[1] - a[1]) + j * (c[1] - b[1])) / n)
+
+    for i in range(n):
+        for j in range(i + 1):
+            triangles = [[grid(i, j), grid(i + 1, j), grid(i + 1, j + 1)]]
+            if j < i:
+                triangles.append([grid(i, j), grid(i + 1, j + 1), grid(i, j + 1)])
+            for t in triangles:
+                cap(psc, t, 0.0, 4, False)
+                cap(psc, t, height, 5, True)
+    extrude_sides(psc, [a, b, c], height, [n, n, n], layers)
     return psc
 
 
@@ -195,6 +232,8 @@ def main(outdir):
         "l_prism": prism([(0.0, 0.0), (20.0, 0.0), (20.0, 10.0), (10.0, 10.0), (10.0, 20.0), (0.0, 20.0)],
                          10.0, 2.5).text(),
         "cylinder": cylinder(5.0, 10.0).text(),
+        "wedge": wedge(30.0, 10.0, 5.0).text(),
+        "plate": box(20.0, 20.0, 1.0, 1.0).text(),
     }
     parts.update(bad_inputs(cube))
     for name, text in parts.items():
