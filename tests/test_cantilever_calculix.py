@@ -8,7 +8,7 @@ under 9 MN: Euler-Bernoulli F L^3 / (3 E I) = 87.77 mm, plus Timoshenko shear F 
 import pytest
 
 import FreeCAD
-from femexamples.ccx_cantilever_faceload import setup
+from femexamples import ccx_cantilever_faceload  # not `import setup`: pytest would call it
 
 import freecad_mesher
 from freecad_mesher.app.calculix import run_static_analysis
@@ -19,7 +19,7 @@ EULER_BERNOULLI_MM = 9e6 * 8000 ** 3 / (3 * 210000 * 1000 ** 4 / 12)
 
 @pytest.fixture(scope="module")
 def cantilever_result(tmp_path_factory):
-    doc = setup()
+    doc = ccx_cantilever_faceload.setup()
     shipped = [m for m in doc.Analysis.Group if m.isDerivedFrom("Fem::FemMeshObject")]
     mesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=500.0, element_order="2nd",
                                     analysis=doc.Analysis)

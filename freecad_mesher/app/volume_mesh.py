@@ -10,8 +10,10 @@ from ..core.quality import quality_report, signed_volumes
 from ..core.second_order import tet10_jacobians, tet_edges
 from .snapping import locate_boundary_vertices, project_onto_edge, project_onto_face, snapped_vertices
 
-# SMESH wants (n2-n1)x(n3-n1).(n4-n1) < 0; the native mesher writes positive tets.
-_TO_SMESH_CORNERS = [0, 2, 1, 3]
+# SMESH wants (n2-n1)x(n3-n1).(n4-n1) < 0; the native mesher writes positive tets. Swapping
+# corners 2 and 3 flips the sign; the mid-nodes follow (mid(1,2) <-> mid(3,1), mid(2,4) <-> mid(3,4)).
+_TO_SMESH_TET4 = [0, 2, 1, 3]
+_TO_SMESH_TET10 = [0, 2, 1, 3, 6, 5, 4, 7, 9, 8]
 _TRIANGLE_EDGES = ((0, 1), (1, 2), (2, 0))  # tria6 mid-node order of SMESH
 
 
@@ -45,16 +47,19 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
             f"choose a smaller max_size there"
         )
     quality = quality_report(points, tets)
-    corners = tets[:, _TO_SMESH_CORNERS]
     faces = native_mesh.triangles
     if element_order == "1st":
-        return VolumeMesh(points, corners, faces, native_mesh.triangle_refs, 1, quality, native_stats)
+        return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs, 1,
+                          quality, native_stats)
 
-    edges, edge_of_tet = tet_edges(corners)
-    mid_nodes = _curved_mid_nodes(points, edges, native_mesh, inventory)
+    edges, edge_of_tet = tet_edges(tets)
+    straight = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
+    curved, on_cad = _curved_mid_nodes(straight, edges, native_mesh, inventory)
+    tet10 = np.hstack([tets, len(points) + edge_of_tet])
+    mid_nodes = _untangle_interior_mid_nodes(points, tet10, straight, curved, on_cad, edge_of_tet)
     nodes = np.vstack([points, mid_nodes])
-    tet10 = np.hstack([corners, len(points) + edge_of_tet])
     _check_jacobians(nodes, tet10, native_mesh)
+    tet10 = tet10[:, _TO_SMESH_TET10]
     edge_index = {tuple(e): i for i, e in enumerate(edges.tolist())}
     face_mids = np.array([[edge_index[tuple(sorted((int(f[i]), int(f[j]))))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
@@ -62,9 +67,10 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, 1, quality, native_stats)
 
 
-def _curved_mid_nodes(points, edges, native_mesh, inventory):
-    """Edge midpoints; those of crease and boundary edges projected onto their CAD edge or face."""
-    mids = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
+def _curved_mid_nodes(straight, edges, native_mesh, inventory):
+    """Edge midpoints with those of crease and boundary edges projected onto their CAD edge or
+    face; also returns which mid-nodes lie on the CAD."""
+    mids = straight.copy()
     index = {tuple(e): i for i, e in enumerate(edges.tolist())}
     projected = set()
     for (a, b), crease in zip(native_mesh.edges.tolist(), native_mesh.edge_refs.tolist()):
@@ -78,6 +84,56 @@ def _curved_mid_nodes(points, edges, native_mesh, inventory):
             if i not in projected:
                 mids[i] = project_onto_face(inventory.face(patch), mids[i])
                 projected.add(i)  # once, although two triangles share the edge
+    on_cad = np.zeros(len(edges), dtype=bool)
+    on_cad[list(projected)] = True
+    return mids, on_cad
+
+
+_UNTANGLE_ROUNDS = 20
+_SEARCH_STEPS = (4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625)
+
+
+def _untangle_interior_mid_nodes(points, tet10, straight, curved, on_cad, edge_of_tet):
+    """Move free mid-nodes so that no element inverts after its CAD mid-nodes were curved.
+
+    A flat element touching a curved face inverts when its boundary mid-nodes move onto the CAD
+    and its interior ones stay on their chords. Interior mid-nodes are free (no constraint looks
+    for them), so around each inverted element a pattern search moves them, one at a time, to
+    the position that most raises the smallest Jacobian of the elements sharing them. The CAD
+    mid-nodes never move. Elements that stay inverted are reported by _check_jacobians.
+    """
+    mids = curved.copy()
+    elements_of_mid = {}
+    for element, row in enumerate(edge_of_tet.tolist()):
+        for mid in row:
+            elements_of_mid.setdefault(mid, []).append(element)
+    directions = np.vstack([np.eye(3), -np.eye(3)])
+
+    def worst_jacobian(elements, candidate_mids):
+        nodes = np.vstack([points, candidate_mids])
+        return tet10_jacobians(nodes[tet10[elements]]).min()
+
+    for _ in range(_UNTANGLE_ROUNDS):
+        determinants = tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1)
+        inverted = np.flatnonzero(determinants <= 0.0)
+        if len(inverted) == 0:
+            break
+        for element in inverted:
+            for mid in edge_of_tet[element]:
+                if on_cad[mid]:
+                    continue
+                elements = elements_of_mid[mid]
+                corners = points[tet10[element, :4]]
+                scale = np.linalg.norm(corners.max(axis=0) - corners.min(axis=0))
+                best_value, best_position = worst_jacobian(elements, mids), mids[mid].copy()
+                for step in _SEARCH_STEPS:
+                    for direction in directions:
+                        trial = mids.copy()
+                        trial[mid] = best_position + step * 0.25 * scale * direction
+                        value = worst_jacobian(elements, trial)
+                        if value > best_value:
+                            best_value, best_position = value, trial[mid]
+                mids[mid] = best_position
     return mids
 
 

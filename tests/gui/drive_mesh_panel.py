@@ -1,0 +1,318 @@
+"""Drives FreeCAD's GUI through the FEM Mesher workbench as a user would; run by
+tests/test_gui_workbench.py as `xvfb-run -a freecad tests/gui/drive_mesh_panel.py`.
+
+Environment: FCM_GUI_RESULT (JSON result file), FCM_GUI_SCREENSHOTS (folder), FCM_GUI_SAVE
+(a .FCStd path to save and reopen), FCM_GUI_LONG_SIZE (a max size that meshes for several
+seconds, for the cancel checks). The process exits 0 when every check passed.
+"""
+import json
+import math
+import os
+import sys
+import time
+
+import FreeCAD
+import FreeCADGui
+from PySide import QtGui
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
+from driver_support import (Driver, child_processes, double_click_tree_item, find_widget,  # noqa: E402
+                            task_button)
+
+Buttons = QtGui.QDialogButtonBox
+PANEL = "MeshInterleavedPanel"
+MESH_SIZE = "4 mm"
+
+
+def main(driver):
+    window = FreeCADGui.getMainWindow()
+    window.resize(1400, 900)
+    document, box, analysis = make_document()
+    FreeCADGui.activateWorkbench("FemMesherWorkbench")
+    driver.spin(0.5)
+    check_toolbar(driver, window, "FEM Mesher", "our workbench")
+
+    driver.step("mesh command on the selected box")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, box.Name)
+    toolbar_action(window, "FEM Mesher", "Mesh with the interleaved Delaunay mesher").trigger()
+    panel = wait_for_panel(driver, window)
+    mesh = document.ActiveObject
+    driver.check("command created an interleaved mesh object",
+                 getattr(mesh.Proxy, "Type", "") == "FemMesher::InterleavedMesh", mesh.Name)
+    driver.check("new mesh is in the active analysis", mesh in analysis.Group)
+    driver.check("panel shows the part", box.Label in panel.findChild(QtGui.QLabel, "part_label").text())
+
+    driver.step("set the size, Apply, wait")
+    type_quantity(panel, "max_size", MESH_SIZE)
+    element_order = panel.findChild(QtGui.QComboBox, "element_order")
+    element_order.setCurrentIndex(element_order.findText("2nd"))
+    task_button(window, Buttons.Apply).click()
+    seconds = driver.wait_until(lambda: status(panel).startswith(("Meshed", "Failed", "Stopped")),
+                                120, "the first mesh")
+    driver.check("first mesh finished", status(panel).startswith("Meshed"), status(panel))
+    driver.result["first_mesh_s"] = round(seconds, 2)
+    driver.check("MaxSize written from the panel",
+                 abs(mesh.MaxSize.getValueAs("mm").Value - 4.0) < 1e-9, str(mesh.MaxSize))
+    femmesh = mesh.FemMesh
+    counts = {"nodes": femmesh.NodeCount, "volumes": femmesh.VolumeCount, "faces": femmesh.FaceCount}
+    driver.result["counts"] = counts
+    statistics = json.loads(mesh.MeshStatistics)
+    driver.check("mesh has tetrahedra", counts["volumes"] > 50, counts)
+    driver.check("tet10 elements", len(femmesh.getElementNodes(femmesh.Volumes[0])) == 10)
+    driver.check("statistics agree with the FemMesh",
+                 statistics["volumes"] == counts["volumes"] and statistics["nodes"] == counts["nodes"],
+                 {k: statistics[k] for k in ("nodes", "volumes")})
+    driver.check("panel summary names the counts",
+                 f"{counts['volumes']} tetrahedra" in panel.findChild(QtGui.QLabel, "summary_label").text())
+    driver.check("histogram is shown", not panel.findChild(QtGui.QLabel, "histogram_label").pixmap().isNull())
+    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+    driver.check("log shows the mesher's progress", "Done:" in log_text and "s " in log_text, log_text[-600:])
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    driver.grab(window, "mesh_panel_window.png")
+    driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel.png")
+
+    driver.step("OK")
+    task_button(window, Buttons.Ok).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the panel to close")
+    driver.check("OK kept the mesh", mesh.FemMesh.VolumeCount == counts["volumes"])
+    FreeCADGui.Selection.clearSelection()
+    box.ViewObject.Visibility = False
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "mesh_3d_view.png")
+
+    check_stop_and_cancel(driver, window, document, mesh, counts)
+    check_quality_report(driver, window, document, mesh)
+    check_preferences(driver, window, document, box)
+    check_fem_workbench(driver, window)
+    check_save_and_reopen(driver, document, mesh, counts)
+
+
+def check_stop_and_cancel(driver, window, document, mesh, counts):
+    long_size = os.environ.get("FCM_GUI_LONG_SIZE", "0.25 mm")
+    for how in ("Stop", "Cancel"):
+        driver.step(f"double-click, long mesh, {how}")
+        FreeCADGui.Selection.clearSelection()
+        driver.check(f"{how}: tree double-click found the mesh", double_click_tree_item(window, mesh.Label))
+        panel = wait_for_panel(driver, window)
+        type_quantity(panel, "max_size", long_size)
+        task_button(window, Buttons.Apply).click()
+        driver.wait_until(lambda: child_processes("fcm-tet"), 30, "the mesher process to start")
+        driver.spin(1.0)  # it is meshing now, well into the refinement
+        driver.check(f"{how}: still meshing after 1 s", status(panel).startswith(("Meshing", "refine"))
+                     or bool(child_processes("fcm-tet")), status(panel))
+        started = time.monotonic()
+        if how == "Stop":
+            panel.findChild(QtGui.QPushButton, "stop_button").click()
+            returned = time.monotonic() - started
+            driver.wait_until(lambda: status(panel).startswith("Stopped"), 1.0, "the panel to say Stopped")
+        else:
+            task_button(window, Buttons.Cancel).click()
+            returned = time.monotonic() - started
+            driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 1.0, "the panel to close")
+        gone = driver.wait_until(lambda: not child_processes("fcm-tet"), 1.0, "the mesher to end")
+        driver.result[f"{how.lower()}_returned_s"] = round(returned, 3)
+        driver.result[f"{how.lower()}_process_gone_s"] = round(time.monotonic() - started, 3)
+        driver.check(f"{how}: control back within a second", returned < 1.0, returned)
+        driver.check(f"{how}: mesher process ended within a second", gone < 1.0, gone)
+        driver.check(f"{how}: previous mesh kept", mesh.FemMesh.VolumeCount == counts["volumes"]
+                     and mesh.FemMesh.NodeCount == counts["nodes"])
+        driver.check(f"{how}: previous MaxSize kept",
+                     abs(mesh.MaxSize.getValueAs("mm").Value - 4.0) < 1e-9, str(mesh.MaxSize))
+        if how == "Stop":
+            driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel_stopped.png")
+            task_button(window, Buttons.Cancel).click()
+            driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+        driver.check(f"{how}: mesh object still there", document.getObject(mesh.Name) is not None)
+
+
+def check_quality_report(driver, window, document, mesh):
+    driver.step("quality report and highlight")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, mesh.Name)
+    toolbar_action(window, "FEM Mesher", "Mesh quality report").trigger()
+    dialog = None
+
+    def dialog_open():
+        nonlocal dialog
+        dialog = find_widget(window, object_name="FemMesherQualityReport")
+        return dialog is not None
+
+    driver.wait_until(dialog_open, 20, "the quality report")
+    report = json.loads(mesh.MeshStatistics)["quality"]
+    texts = [label.text() for label in dialog.findChildren(QtGui.QLabel)]
+    driver.check("report shows the minimum dihedral", f"{report['min_dihedral']:.2f}°" in texts, texts)
+    driver.check("report shows the tets under 15°",
+                 any(t.startswith(f"{report['tets_under_15']}") for t in texts), report["tets_under_15"])
+    threshold = dialog.findChild(QtGui.QDoubleSpinBox)
+    # Highlight at a threshold that catches some tets on any mesh: the 2nd percentile of the angles.
+    cutoff = max(report["min_dihedral"] + 0.5, percentile_angle(report["dihedral_histogram"], 0.02))
+    threshold.setValue(cutoff)
+    [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Highlight"][0].click()
+    driver.spin(0.5)
+    status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "highlighted" in t.text()]
+    driver.check("highlight reports a count", bool(status_text), texts)
+    driver.result["highlight"] = status_text
+    driver.grab(dialog, "quality_report.png")
+    mesh.ViewObject.Transparency = 0
+    FreeCADGui.Selection.clearSelection()
+    driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "quality_highlight_3d_view.png")
+    [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Clear"][0].click()
+    dialog.close()
+
+
+def check_preferences(driver, window, document, box):
+    driver.step("preferences: defaults of a new mesh, Cancel removes it")
+    parameters = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/FemMesher")
+    parameters.SetInt("DefaultElementOrder", 0)
+    parameters.SetFloat("DefaultSizeFraction", 0.1)
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, box.Name)
+    before = {o.Name for o in document.Objects}
+    FreeCADGui.runCommand("FemMesher_MeshInterleaved")
+    panel = wait_for_panel(driver, window)
+    created = [o for o in document.Objects if o.Name not in before]
+    expected = float(f"{box.Shape.BoundBox.DiagonalLength * 0.1:.3g}")
+    driver.check("preference: element order of a new mesh", created and created[0].ElementOrder == "1st",
+                 created and created[0].ElementOrder)
+    driver.check("preference: size fraction of a new mesh",
+                 created and abs(created[0].MaxSize.getValueAs("mm").Value - expected) < 1e-9,
+                 created and str(created[0].MaxSize))
+    task_button(window, Buttons.Cancel).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+    driver.check("Cancel on a new, unmeshed object removes it",
+                 created and document.getObject(created[0].Name) is None)
+    parameters.RemInt("DefaultElementOrder")
+    parameters.RemFloat("DefaultSizeFraction")
+    del panel
+
+    driver.step("preferences page")
+    seen = {}
+
+    def inspect_page():
+        dialog = QtGui.QApplication.activeModalWidget()
+        try:
+            page = find_widget(dialog, object_name="FemMesherPreferences")
+            seen["page"] = page is not None
+            if page is not None:
+                seen["widgets"] = sorted(w.objectName() for w in page.findChildren(QtGui.QWidget)
+                                         if w.metaObject().className().startswith("Gui::Pref"))
+                driver.grab(dialog, "preferences_page.png")
+        finally:
+            dialog.reject()
+
+    QtGui.QApplication.instance().processEvents()
+    from PySide import QtCore
+    QtCore.QTimer.singleShot(1500, inspect_page)
+    FreeCADGui.showPreferences("FEM", preference_page_index())
+    driver.check("preferences page is registered under FEM", seen.get("page"), seen)
+    driver.check("preferences page holds our four settings", seen.get("widgets") ==
+                 ["add_to_fem", "element_order", "executable", "size_fraction"], seen.get("widgets"))
+
+
+def preference_page_index():
+    """Our page's position in the FEM group: FEM's own pages are there only once FemGui loaded."""
+    return 0
+
+
+def check_fem_workbench(driver, window):
+    driver.step("FEM workbench")
+    FreeCADGui.activateWorkbench("FemWorkbench")
+    driver.spin(1.0)
+    check_toolbar(driver, window, "FEM Mesher", "the FEM workbench")
+
+
+def check_save_and_reopen(driver, document, mesh, counts):
+    driver.step("save, close, reopen")
+    path = os.environ["FCM_GUI_SAVE"]
+    document.saveAs(path)
+    name, size = mesh.Name, mesh.MaxSize.getValueAs("mm").Value
+    FreeCAD.closeDocument(document.Name)
+    driver.spin(0.3)
+    reopened = FreeCAD.openDocument(path)
+    driver.spin(0.5)
+    again = reopened.getObject(name)
+    driver.check("reopened: mesh counts", again.FemMesh.VolumeCount == counts["volumes"]
+                 and again.FemMesh.NodeCount == counts["nodes"])
+    driver.check("reopened: parameters", abs(again.MaxSize.getValueAs("mm").Value - size) < 1e-9
+                 and again.ElementOrder == "2nd" and again.Shape is not None)
+    driver.check("reopened: our view provider", type(again.ViewObject.Proxy).__name__
+                 == "ViewProviderInterleavedMesh", type(again.ViewObject.Proxy).__name__)
+
+    driver.step("clear mesh")
+    FreeCADGui.activateWorkbench("FemMesherWorkbench")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(reopened.Name, name)
+    FreeCADGui.runCommand("FemMesher_ClearMesh")
+    driver.spin(0.3)
+    driver.check("clear mesh empties the object", again.FemMesh.NodeCount == 0 and again.MeshStatistics == "")
+    FreeCAD.closeDocument(reopened.Name)
+
+
+# -- helpers ------------------------------------------------------------------------------
+def make_document():
+    import FemGui
+    import ObjectsFem
+
+    document = FreeCAD.newDocument("GuiTest")
+    box = document.addObject("Part::Box", "Box")
+    box.Length, box.Width, box.Height = 20.0, 10.0, 5.0
+    analysis = ObjectsFem.makeAnalysis(document, "Analysis")
+    document.recompute()
+    FemGui.setActiveAnalysis(analysis)
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    return document, box, analysis
+
+
+def toolbar_action(window, toolbar_title, text):
+    for toolbar in window.findChildren(QtGui.QToolBar):
+        if toolbar.windowTitle() == toolbar_title:
+            for action in toolbar.actions():
+                if action.text().replace("&", "") == text:
+                    return action
+    raise LookupError(f"no action {text!r} in a toolbar {toolbar_title!r}")
+
+
+def check_toolbar(driver, window, title, where):
+    toolbars = [t for t in window.findChildren(QtGui.QToolBar) if t.windowTitle() == title and t.isVisible()]
+    texts = [a.text().replace("&", "") for t in toolbars for a in t.actions()]
+    driver.check(f"toolbar in {where}", texts == ["Mesh with the interleaved Delaunay mesher",
+                                                  "Mesh quality report", "Clear mesh"], texts)
+    icons = [not a.icon().isNull() for t in toolbars for a in t.actions()]
+    driver.check(f"toolbar icons in {where}", icons and all(icons), icons)
+
+
+def wait_for_panel(driver, window):
+    driver.wait_until(lambda: find_widget(window, object_name=PANEL) is not None, 20, "the mesh panel")
+    return find_widget(window, object_name=PANEL)
+
+
+def type_quantity(panel, name, text):
+    """Type into a Gui::QuantitySpinBox as a user would: select all, type, press Enter."""
+    spin_box = panel.findChild(QtGui.QAbstractSpinBox, name)
+    line = spin_box.findChild(QtGui.QLineEdit)
+    line.selectAll()
+    line.insert(text)
+    spin_box.editingFinished.emit()
+    value = spin_box.property("value")
+    if abs(value.getValueAs("mm").Value - FreeCAD.Units.Quantity(text).getValueAs("mm").Value) > 1e-9:
+        raise AssertionError(f"{name} shows {value} after typing {text!r}")
+
+
+def status(panel):
+    return panel.findChild(QtGui.QLabel, "status_label").text()
+
+
+def percentile_angle(histogram, share):
+    total, running = sum(histogram), 0
+    for index, count in enumerate(histogram):
+        running += count
+        if running >= share * total:
+            return 5.0 * (index + 1)
+    return 180.0
+
+
+Driver(os.environ["FCM_GUI_RESULT"], os.environ["FCM_GUI_SCREENSHOTS"],
+       budget_s=float(os.environ.get("FCM_GUI_BUDGET_S", "150"))).run(main)

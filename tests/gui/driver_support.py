@@ -1,0 +1,153 @@
+"""Helpers for scripts that drive the real FreeCAD GUI (run by `freecad <script>` under Xvfb).
+
+FreeCAD runs a script given on its command line inside its event loop, so waiting means
+spinning that loop (processEvents) until a condition holds or a timeout passes. A watchdog
+thread writes the result and ends the process if the whole script overstays, so a hang fails
+the test instead of blocking it.
+"""
+import json
+import os
+import threading
+import time
+import traceback
+
+from PySide import QtCore, QtGui
+
+
+class Driver:
+    def __init__(self, result_path, screenshot_folder, budget_s):
+        self.result_path = result_path
+        self.screenshot_folder = screenshot_folder
+        self.result = {"steps": [], "checks": {}, "screenshots": [], "error": None}
+        self._lock = threading.Lock()
+        self._written = False
+        self._started = time.monotonic()
+        watchdog = threading.Thread(target=self._watchdog, args=(budget_s,), daemon=True)
+        watchdog.start()
+
+    # -- recording ------------------------------------------------------------------------
+    def check(self, name, condition, detail=None):
+        self.result["checks"][name] = {"ok": bool(condition), "detail": detail}
+        return bool(condition)
+
+    def step(self, name):
+        self.result["steps"].append({"name": name, "at_s": round(time.monotonic() - self._started, 2)})
+
+    def finish(self, error=None):
+        with self._lock:
+            if self._written:
+                return
+            self._written = True
+            self.result["error"] = error
+            self.result["elapsed_s"] = round(time.monotonic() - self._started, 2)
+            with open(self.result_path, "w") as out:
+                json.dump(self.result, out, indent=1, default=str)
+        ok = error is None and all(c["ok"] for c in self.result["checks"].values())
+        os._exit(0 if ok else 1)
+
+    def run(self, main):
+        try:
+            main(self)
+        except Exception:
+            self.finish(traceback.format_exc())
+        self.finish()
+
+    def _watchdog(self, budget_s):
+        time.sleep(budget_s)
+        self.finish(f"watchdog: the driver did not finish within {budget_s} s "
+                    f"(last step: {self.result['steps'][-1:]})")
+
+    # -- the event loop -------------------------------------------------------------------
+    @staticmethod
+    def spin(seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 20)
+            time.sleep(0.005)
+
+    @staticmethod
+    def wait_until(predicate, timeout_s, what=""):
+        """Spin the event loop until predicate() is true; returns the seconds it took."""
+        started = time.monotonic()
+        while True:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 20)
+            if predicate():
+                return time.monotonic() - started
+            if time.monotonic() - started > timeout_s:
+                raise TimeoutError(f"waited {timeout_s} s for {what or predicate}")
+            time.sleep(0.005)
+
+    # -- screenshots ----------------------------------------------------------------------
+    def grab(self, widget, name):
+        self.spin(0.3)  # let the 3D view and the labels repaint
+        path = os.path.join(self.screenshot_folder, name)
+        widget.grab().save(path)
+        self.result["screenshots"].append(path)
+        return path
+
+    def save_view(self, view, name, width=1000, height=700):
+        self.spin(0.3)
+        path = os.path.join(self.screenshot_folder, name)
+        view.saveImage(path, width, height, "White")
+        self.result["screenshots"].append(path)
+        return path
+
+
+def find_widget(root, class_name=None, object_name=None, visible=True):
+    """The first descendant of `root` with that Qt class name (e.g. Gui::TaskView::TaskView)
+    and/or object name."""
+    for widget in root.findChildren(QtGui.QWidget):
+        if class_name and widget.metaObject().className() != class_name:
+            continue
+        if object_name and widget.objectName() != object_name:
+            continue
+        if visible and not widget.isVisible():
+            continue
+        return widget
+    return None
+
+
+def task_button(main_window, which):
+    """A standard button (QDialogButtonBox.Apply, Ok, Cancel) of the open task dialog."""
+    for box in main_window.findChildren(QtGui.QDialogButtonBox):
+        button = box.button(which)
+        if button is not None and button.isVisible():
+            return button
+    return None
+
+
+def double_click_tree_item(main_window, label):
+    """Double-click the tree view row of the object labelled `label`, as a user would."""
+    for tree in main_window.findChildren(QtGui.QTreeWidget):
+        if not tree.isVisible():
+            continue
+        items = tree.findItems(label, QtCore.Qt.MatchExactly | QtCore.Qt.MatchRecursive, 0)
+        if not items:
+            continue
+        tree.scrollToItem(items[0])
+        point = tree.visualItemRect(items[0]).center()
+        for kind in (QtCore.QEvent.MouseButtonPress, QtCore.QEvent.MouseButtonRelease,
+                     QtCore.QEvent.MouseButtonDblClick, QtCore.QEvent.MouseButtonRelease):
+            event = QtGui.QMouseEvent(kind, point, QtCore.Qt.LeftButton, QtCore.Qt.LeftButton,
+                                      QtCore.Qt.NoModifier)
+            QtGui.QApplication.sendEvent(tree.viewport(), event)
+        return True
+    return False
+
+
+def child_processes(name):
+    """PIDs of running processes called `name` whose parent is this process (Linux /proc)."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as stat:
+                fields = stat.read().rsplit(")", 1)
+            command = fields[0].split("(", 1)[1]
+            state, parent = fields[1].split()[:2]
+        except (OSError, IndexError):
+            continue
+        if command == name and int(parent) == os.getpid() and state != "Z":
+            found.append(int(entry))
+    return found
