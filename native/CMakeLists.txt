@@ -9,7 +9,6 @@ endif()
 
 find_package(CGAL REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)  # not CGAL's FindOpenMesh module
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Geometry library: everything but the command line, so tests or bindings can link it.
 add_library(fcm_mesher STATIC
@@ -30,7 +29,7 @@ add_library(fcm_mesher STATIC
 target_include_directories(fcm_mesher PUBLIC include PRIVATE src)
 target_compile_definitions(fcm_mesher PUBLIC FCM_VERSION="${PROJECT_VERSION}"
                            PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
-target_link_libraries(fcm_mesher PRIVATE CGAL::CGAL OpenMeshCore Eigen3::Eigen)
+target_link_libraries(fcm_mesher PRIVATE CGAL::CGAL OpenMeshCore)
 # CGAL is header-heavy: parse its headers once for all translation units.
 target_precompile_headers(fcm_mesher PRIVATE src/geometry_types.h)
 

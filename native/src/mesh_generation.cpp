@@ -24,14 +24,6 @@ void Statistics::set(const std::string& name, double value) {
   entries_.emplace_back(name, value);
 }
 
-void Statistics::add(const std::string& name, double value) { set(name, get(name) + value); }
-
-double Statistics::get(const std::string& name) const {
-  for (const auto& entry : entries_)
-    if (entry.first == name) return entry.second;
-  return 0;
-}
-
 MeshParameters resolve_parameters(const MeshParameters& requested) {
   MeshParameters p = requested;
   auto require = [](bool ok, const std::string& message) {
@@ -76,7 +68,6 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   CreaseProtection protection(psc, domain, parameters.max_size, parameters.min_size, parameters.facet_distance);
   RestrictedDelaunay rd(domain);
   initialize_mesh(rd, protection, parameters.max_size);
-  stats.set("protecting_balls", static_cast<double>(protection.balls().size()));
   lap("initialize");
 
   Criteria criteria{parameters.max_size, parameters.min_size, parameters.facet_distance, parameters.facet_radius_edge,
@@ -86,6 +77,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   result.status = refinement.run();
   lap("refine");
   refinement.add_statistics(stats);
+  stats.set("protecting_balls", static_cast<double>(protection.balls().size()));
 
   progress("output", 0, 1, "extracting tetrahedra");
   result.volume = extract_volume_mesh(rd, protection, stats);

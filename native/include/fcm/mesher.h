@@ -29,8 +29,6 @@ enum class MeshStatus { success, limit_reached };
 class Statistics {
  public:
   void set(const std::string& name, double value);
-  void add(const std::string& name, double value);
-  double get(const std::string& name) const;
   const std::vector<std::pair<std::string, double>>& entries() const { return entries_; }
 
  private:
