@@ -70,3 +70,8 @@ def test_a_mid_node_pushed_through_the_opposite_face_makes_the_jacobian_negative
     nodes = tet10_nodes(UNIT)
     nodes[0, 7] = [0.0, 0.0, -0.6]  # mid(1,4), normally at z = 0.5, pulled below node 1
     assert tet10_jacobians(nodes).min() < 0
+
+
+def test_tet10_volume_of_a_straight_tet_is_its_volume():
+    from freecad_mesher.core.second_order import tet10_volumes
+    assert tet10_volumes(tet10_nodes(2.0 * UNIT)) == pytest.approx(8.0 / 6.0)

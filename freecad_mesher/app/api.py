@@ -8,6 +8,7 @@ from ..core.parameters import MeshParameters
 from .femmesh_writer import build_femmesh
 from .mesh_object import create_mesh_object, is_interleaved_mesh
 from .pipeline import mesh_shape
+from .self_check import check_constraint_nodes
 
 
 def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progress=None,
@@ -25,6 +26,7 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     shape = _shape_of(part_obj)
     volume_mesh = mesh_shape(shape, parameters, progress=progress, should_cancel=should_cancel)
     femmesh = build_femmesh(volume_mesh, _material_name(analysis, part_obj))
+    check_constraint_nodes(femmesh, shape, volume_mesh)
     obj = create_mesh_object(doc)
     try:
         obj.Shape = part_obj
@@ -76,6 +78,7 @@ def store_mesh(mesh_obj, volume_mesh):
     """Write a computed VolumeMesh into the object (FemMesh, groups, statistics)."""
     analysis = _analysis_of(mesh_obj)
     femmesh = build_femmesh(volume_mesh, _material_name(analysis, mesh_obj.Shape))
+    check_constraint_nodes(femmesh, _shape_of(mesh_obj.Shape), volume_mesh)
     _store_result(mesh_obj, femmesh, volume_mesh)
 
 

@@ -14,6 +14,7 @@ from .snapping import locate_boundary_vertices, project_onto_edge, project_onto_
 # corners 2 and 3 flips the sign; the mid-nodes follow (mid(1,2) <-> mid(3,1), mid(2,4) <-> mid(3,4)).
 _TO_SMESH_TET4 = [0, 2, 1, 3]
 _TO_SMESH_TET10 = [0, 2, 1, 3, 6, 5, 4, 7, 9, 8]
+TO_NATIVE_TET10 = _TO_SMESH_TET10  # the permutation is its own inverse
 _TRIANGLE_EDGES = ((0, 1), (1, 2), (2, 0))  # tria6 mid-node order of SMESH
 
 
@@ -56,7 +57,7 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     straight = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
     curved, on_cad = _curved_mid_nodes(straight, edges, native_mesh, inventory)
     tet10 = np.hstack([tets, len(points) + edge_of_tet])
-    mid_nodes = _untangle_interior_mid_nodes(points, tet10, straight, curved, on_cad, edge_of_tet)
+    mid_nodes = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
     nodes = np.vstack([points, mid_nodes])
     _check_jacobians(nodes, tet10, native_mesh)
     tet10 = tet10[:, _TO_SMESH_TET10]
@@ -93,7 +94,7 @@ _UNTANGLE_ROUNDS = 20
 _SEARCH_STEPS = (4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625)
 
 
-def _untangle_interior_mid_nodes(points, tet10, straight, curved, on_cad, edge_of_tet):
+def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
     """Move free mid-nodes so that no element inverts after its CAD mid-nodes were curved.
 
     A flat element touching a curved face inverts when its boundary mid-nodes move onto the CAD
@@ -103,37 +104,43 @@ def _untangle_interior_mid_nodes(points, tet10, straight, curved, on_cad, edge_o
     mid-nodes never move. Elements that stay inverted are reported by _check_jacobians.
     """
     mids = curved.copy()
+    inverted = np.flatnonzero(tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1) <= 0.0)
+    if len(inverted) == 0:
+        return mids
     elements_of_mid = {}
     for element, row in enumerate(edge_of_tet.tolist()):
         for mid in row:
             elements_of_mid.setdefault(mid, []).append(element)
     directions = np.vstack([np.eye(3), -np.eye(3)])
+    corner_count = len(points)
 
-    def worst_jacobian(elements, candidate_mids):
-        nodes = np.vstack([points, candidate_mids])
-        return tet10_jacobians(nodes[tet10[elements]]).min()
+    def worst_jacobian(elements, mid, position):
+        local = tet10[elements]
+        nodes = np.where(local[..., None] < corner_count, points[np.minimum(local, corner_count - 1)],
+                         mids[np.maximum(local - corner_count, 0)])
+        nodes[local == corner_count + mid] = position
+        return tet10_jacobians(nodes).min()
 
     for _ in range(_UNTANGLE_ROUNDS):
-        determinants = tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1)
-        inverted = np.flatnonzero(determinants <= 0.0)
-        if len(inverted) == 0:
-            break
         for element in inverted:
+            corners = points[tet10[element, :4]]
+            scale = 0.25 * np.linalg.norm(corners.max(axis=0) - corners.min(axis=0))
             for mid in edge_of_tet[element]:
                 if on_cad[mid]:
                     continue
                 elements = elements_of_mid[mid]
-                corners = points[tet10[element, :4]]
-                scale = np.linalg.norm(corners.max(axis=0) - corners.min(axis=0))
-                best_value, best_position = worst_jacobian(elements, mids), mids[mid].copy()
+                best_position = mids[mid].copy()
+                best_value = worst_jacobian(elements, mid, best_position)
                 for step in _SEARCH_STEPS:
                     for direction in directions:
-                        trial = mids.copy()
-                        trial[mid] = best_position + step * 0.25 * scale * direction
-                        value = worst_jacobian(elements, trial)
+                        trial = best_position + step * scale * direction
+                        value = worst_jacobian(elements, mid, trial)
                         if value > best_value:
-                            best_value, best_position = value, trial[mid]
+                            best_value, best_position = value, trial
                 mids[mid] = best_position
+        inverted = np.flatnonzero(tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1) <= 0.0)
+        if len(inverted) == 0:
+            break
     return mids
 
 

@@ -10,13 +10,15 @@ TET10_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
 # Barycentric sample points for the Jacobian sign: corners, edge midpoints, face centres, the
 # centroid and the 4-point Gauss rule CalculiX integrates C3D10 with.
 _GAUSS_A, _GAUSS_B = 0.5854101966249685, 0.1381966011250105
+_GAUSS_POINTS = np.array([np.where(np.arange(4) == k, _GAUSS_A, _GAUSS_B) for k in range(4)])
 _SAMPLES = np.array(
     [np.eye(4)[i] for i in range(4)]
     + [(np.eye(4)[i] + np.eye(4)[j]) / 2 for i, j in TET10_EDGES]
     + [np.where(np.arange(4) == k, 0.0, 1 / 3) for k in range(4)]
     + [np.full(4, 0.25)]
-    + [np.where(np.arange(4) == k, _GAUSS_A, _GAUSS_B) for k in range(4)]
+    + list(_GAUSS_POINTS)
 )
+_GRADIENTS_OF_L = np.array([[-1.0, -1.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
 
 
 def tet_edges(tets):
@@ -27,14 +29,18 @@ def tet_edges(tets):
     return edges, inverse.reshape(len(TET10_EDGES), len(tets)).T
 
 
-def tet10_jacobians(nodes):
-    """Jacobian determinants at the sample points: (n_tets, n_samples) for nodes (n_tets, 10, 3)."""
-    determinants = np.empty((len(nodes), len(_SAMPLES)))
-    gradients_of_l = np.array([[-1.0, -1.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
-    for column, l in enumerate(_SAMPLES):
+def tet10_jacobians(nodes, samples=_SAMPLES):
+    """Jacobian determinants at barycentric sample points: (n_tets, n_samples) for nodes (n_tets, 10, 3)."""
+    determinants = np.empty((len(nodes), len(samples)))
+    for column, l in enumerate(samples):
         # Gradients of the 10 shape functions in the reference coordinates.
-        shape_gradients = [(4.0 * l[i] - 1.0) * gradients_of_l[i] for i in range(4)]
-        shape_gradients += [4.0 * (l[j] * gradients_of_l[i] + l[i] * gradients_of_l[j]) for i, j in TET10_EDGES]
+        shape_gradients = [(4.0 * l[i] - 1.0) * _GRADIENTS_OF_L[i] for i in range(4)]
+        shape_gradients += [4.0 * (l[j] * _GRADIENTS_OF_L[i] + l[i] * _GRADIENTS_OF_L[j]) for i, j in TET10_EDGES]
         jacobian = np.einsum("nak,al->nkl", nodes, np.array(shape_gradients))
         determinants[:, column] = np.linalg.det(jacobian)
     return determinants
+
+
+def tet10_volumes(nodes):
+    """Volumes of curved tet10 elements by CalculiX's 4-point rule (weights 1/4 of the reference 1/6)."""
+    return tet10_jacobians(nodes, _GAUSS_POINTS).sum(axis=1) / 24.0

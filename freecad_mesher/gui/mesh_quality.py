@@ -1,5 +1,5 @@
 """Quality of any FEM mesh object's tetrahedra (ours, Gmsh's or Netgen's), and the worst of them
-highlighted in the 3D view through FreeCAD's own FEM mesh view provider.
+highlighted in the 3D view.
 
 The measures are those of core.quality on the corner nodes (tet10 mid-nodes ignored), so the
 numbers of our mesh equal the ones make_mesh prints, and a Gmsh mesh of the same part can be
@@ -18,8 +18,9 @@ DEFAULT_THRESHOLD_DEG = 15.0
 @dataclass
 class TetQuality:
     report: object  # core.quality.QualityReport
+    points: np.ndarray  # (n, 3) node coordinates
+    tets: np.ndarray  # (t, 4) corner rows into points
     element_ids: np.ndarray  # FemMesh ids of the tetrahedra, in row order
-    element_nodes: list  # FemMesh node ids of each tetrahedron (4 or 10)
     smallest_dihedral: np.ndarray  # per tetrahedron, degrees
 
     def worst(self, threshold_deg=DEFAULT_THRESHOLD_DEG):
@@ -43,32 +44,80 @@ def tet_quality(femmesh):
     tets = np.array([[position[n] for n in nodes[:4]] for nodes in element_nodes], dtype=np.int64)
     return TetQuality(
         report=quality_report(points, tets),
+        points=points,
+        tets=tets,
         element_ids=np.array(element_ids, dtype=np.int64),
-        element_nodes=element_nodes,
         smallest_dihedral=dihedral_angles(points, tets).min(axis=1),
     )
 
 
 def highlight_worst(view_object, quality, threshold_deg=DEFAULT_THRESHOLD_DEG):
-    """Colour the faces of the tetrahedra under the threshold and mark all their nodes (also of
-    those inside the part); returns how many tetrahedra are highlighted."""
-    rows = quality.worst(threshold_deg)
+    """Show the tetrahedra under the threshold as solid red tets inside the mesh, which turns
+    see-through meanwhile; returns how many are shown.
+
+    FreeCAD's own ViewProviderFemMesh offers ElementColor and HighlightedNodes, but the first
+    colours only faces on the outside (and paints every element left out of the map green) and
+    the second draws loose points: the slivers inside a part would stay hidden. So the worst
+    tets are drawn by a Coin node of our own under the view provider's root, which nothing
+    saves and clear_highlight removes.
+    """
     clear_highlight(view_object)
+    rows = quality.worst(threshold_deg)
     if len(rows) == 0:
         return 0
-    nodes = sorted({n for row in rows for n in quality.element_nodes[row]})
-    view_object.HighlightedNodes = nodes
-    # FreeCAD paints every face of an element missing from the map green, so list them all.
-    base = tuple(view_object.ShapeColor[:3])
-    colors = dict.fromkeys(quality.element_ids.tolist(), base)
-    colors.update(dict.fromkeys(quality.element_ids[rows].tolist(), HIGHLIGHT_COLOR))
-    view_object.ElementColor = colors
+    from pivy import coin
+
+    corners = quality.points[quality.tets[rows]]  # (n, 4, 3)
+    overlay = coin.SoSeparator()
+    overlay.setName(_OVERLAY_NAME)
+    coordinates = coin.SoCoordinate3()
+    coordinates.point.setValues(0, 4 * len(rows), corners.reshape(-1, 3).tolist())
+    overlay.addChild(coordinates)
+    hints = coin.SoShapeHints()  # both sides lit: the tets' faces are not consistently wound
+    hints.vertexOrdering = coin.SoShapeHints.UNKNOWN_ORDERING
+    overlay.addChild(hints)
+    material = coin.SoMaterial()
+    material.diffuseColor = HIGHLIGHT_COLOR
+    material.emissiveColor = tuple(0.35 * c for c in HIGHLIGHT_COLOR)
+    overlay.addChild(material)
+    faces = coin.SoIndexedFaceSet()
+    faces.coordIndex.setValues(0, 16 * len(rows), _tet_indices(len(rows), _TET_FACES))
+    overlay.addChild(faces)
+    edge_material = coin.SoMaterial()
+    edge_material.diffuseColor = (0.0, 0.0, 0.0)
+    overlay.addChild(edge_material)
+    edges = coin.SoIndexedLineSet()
+    edges.coordIndex.setValues(0, 18 * len(rows), _tet_indices(len(rows), _TET_EDGES))
+    overlay.addChild(edges)
+    view_object.RootNode.addChild(overlay)
+    _saved_transparency[id(view_object.Object)] = view_object.Transparency
+    view_object.Transparency = max(view_object.Transparency, _SEE_THROUGH)
     return len(rows)
 
 
 def clear_highlight(view_object):
-    view_object.resetHighlightedNodes()
-    view_object.ElementColor = {}
+    root = view_object.RootNode
+    for index in reversed(range(root.getNumChildren())):
+        if root.getChild(index).getName() == _OVERLAY_NAME:
+            root.removeChild(index)
+    saved = _saved_transparency.pop(id(view_object.Object), None)
+    if saved is not None:
+        view_object.Transparency = saved
+
+
+_OVERLAY_NAME = "FemMesherWorstTets"
+_SEE_THROUGH = 75  # percent, while the worst tets are shown inside the mesh
+_saved_transparency = {}
+_TET_FACES = ((0, 1, 2), (0, 3, 1), (1, 3, 2), (0, 2, 3))
+_TET_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
+
+
+def _tet_indices(count, cells):
+    """Coin index list for `count` tets of 4 consecutive points: every cell, -1 terminated."""
+    pattern = np.array([i for cell in cells for i in (*cell, -1)], dtype=np.int64)
+    base = (4 * np.arange(count, dtype=np.int64))[:, None]
+    indices = np.where(pattern < 0, -1, pattern + base)
+    return indices.reshape(-1).tolist()
 
 
 def report_lines(report):

@@ -226,7 +226,7 @@ class MeshTaskPanel:
                 self.form.progress.setRange(0, 1)
                 self.form.progress.setValue(1)
                 self.set_status(f"Meshed in {elapsed:.1f} s.")
-                self.log(f"Done: {job.result.quality.summary()}")
+                self.log(f"Done: {job.result.quality.summary()}", seconds=elapsed)
                 self.show_result()
                 return
         document.abortTransaction()
@@ -236,12 +236,12 @@ class MeshTaskPanel:
         self.form.progress.setValue(0)
         if isinstance(error, MeshingCancelledError):
             self.set_status("Stopped; the previous mesh is kept.")
-            self.log(f"Stopped after {elapsed:.1f} s; the previous mesh and parameters are kept.")
+            self.log("Stopped; the previous mesh and parameters are kept.", seconds=elapsed)
             FreeCAD.Console.PrintMessage(f"{self.obj.Label}: meshing stopped, previous mesh kept\n")
         else:
             kind = type(error).__name__
             self.set_status(f"Failed ({kind}); the previous mesh is kept.")
-            self.log(f"{kind}: {error}", _ERROR_COLOR)
+            self.log(f"{kind}: {error}", _ERROR_COLOR, seconds=elapsed)
             FreeCAD.Console.PrintError(f"{self.obj.Label}: {kind}: {error}\n")
 
     def show_progress(self, seconds, phase, done, total, text):

@@ -5,6 +5,7 @@ import FreeCADGui
 from PySide import QtGui
 
 from ..app import mesh_object
+from . import mesh_quality
 from .resources import icon
 
 
@@ -21,6 +22,10 @@ class ViewProviderInterleavedMesh:
 
     def getIcon(self):
         return icon("mesh_interleaved.svg")
+
+    def updateData(self, obj, prop):
+        if prop == "FemMesh" and getattr(self, "ViewObject", None) is not None:
+            mesh_quality.clear_highlight(self.ViewObject)  # it showed tets of the old mesh
 
     def setEdit(self, view_object, mode=0):
         if mode != 0:

@@ -6,7 +6,6 @@ Environment: FCM_GUI_RESULT (JSON result file), FCM_GUI_SCREENSHOTS (folder), FC
 seconds, for the cancel checks). The process exits 0 when every check passed.
 """
 import json
-import math
 import os
 import sys
 import time
@@ -152,7 +151,7 @@ def check_quality_report(driver, window, document, mesh):
     [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Highlight"][0].click()
     driver.spin(0.5)
     status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "highlighted" in t.text()]
-    driver.check("highlight reports a count", bool(status_text), texts)
+    driver.check("highlight reports a count", bool(status_text), status_text)
     driver.result["highlight"] = status_text
     driver.grab(dialog, "quality_report.png")
     mesh.ViewObject.Transparency = 0
@@ -179,10 +178,11 @@ def check_preferences(driver, window, document, box):
     driver.check("preference: size fraction of a new mesh",
                  created and abs(created[0].MaxSize.getValueAs("mm").Value - expected) < 1e-9,
                  created and str(created[0].MaxSize))
+    created_name = created[0].Name if created else None
     task_button(window, Buttons.Cancel).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
     driver.check("Cancel on a new, unmeshed object removes it",
-                 created and document.getObject(created[0].Name) is None)
+                 created_name and document.getObject(created_name) is None, created_name)
     parameters.RemInt("DefaultElementOrder")
     parameters.RemFloat("DefaultSizeFraction")
     del panel
