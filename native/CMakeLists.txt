@@ -24,6 +24,7 @@ add_library(fcm_mesher STATIC
   src/refinement.cpp
   src/volume_extraction.cpp
   src/quality.cpp
+  src/second_order_check.cpp
   src/mesh_generation.cpp
 )
 target_include_directories(fcm_mesher PUBLIC include PRIVATE src)

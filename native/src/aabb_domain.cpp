@@ -1,6 +1,7 @@
 #include "aabb_domain.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace fcm {
 
@@ -16,8 +17,56 @@ AabbDomain::AabbDomain(const Psc& psc) : psc_(psc), surface_(make_surface_mesh(p
   if (!crease_segments_.empty()) {
     crease_tree_.insert(crease_segments_.begin(), crease_segments_.end());
   }
+  for (std::size_t t = 0; t < psc.triangles.size(); ++t) {
+    std::unique_ptr<PatchPart>& part = patches_[psc.triangle_patch[t]];
+    if (!part) part = std::make_unique<PatchPart>();
+    part->triangles.push_back(psc.triangles[t]);
+  }
+  for (std::size_t s = 0; s < crease_segments_.size(); ++s) crease_parts_[crease_segment_ids_[s]].push_back(crease_segments_[s]);
   side_of_ = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(surface_);
   for (const Point& p : psc.points) bbox_ += p.bbox();
+  double diagonal = std::sqrt(CGAL::square(bbox_.xmax() - bbox_.xmin()) + CGAL::square(bbox_.ymax() - bbox_.ymin()) +
+                              CGAL::square(bbox_.zmax() - bbox_.zmin()));
+  for (auto& [patch, part] : patches_) {
+    part->tree.insert(part->triangles.begin(), part->triangles.end());
+    part->tree.accelerate_distance_queries();
+    // Planar when every vertex is within 1e-7 diagonal of the plane of the largest triangle.
+    const Triangle* largest = &part->triangles.front();
+    for (const Triangle& t : part->triangles)
+      if (t.squared_area() > largest->squared_area()) largest = &t;
+    Kernel::Plane_3 plane = largest->supporting_plane();
+    Vector unit = plane.orthogonal_vector() / std::sqrt(plane.orthogonal_vector().squared_length());
+    for (const Triangle& t : part->triangles)
+      for (int k = 0; k < 3 && !part->curved; ++k)
+        part->curved = std::abs(unit * (t[k] - largest->vertex(0))) > 1e-7 * diagonal;
+  }
+}
+
+Point AabbDomain::closest_point_on_patch(const Point& p, int patch) const {
+  auto it = patches_.find(patch);
+  if (it == patches_.end()) return closest_surface_point(p).point;
+  return it->second->tree.closest_point(p);
+}
+
+Point AabbDomain::closest_point_on_crease(const Point& p, int crease) const {
+  auto it = crease_parts_.find(crease);
+  if (it == crease_parts_.end()) return p;
+  Point best = p;
+  double best2 = HUGE_VAL;
+  for (const Segment& s : it->second) {
+    Point q;
+    Vector d = s.to_vector();
+    double t = d.squared_length() > 0 ? std::clamp(((p - s.source()) * d) / d.squared_length(), 0.0, 1.0) : 0.0;
+    q = s.source() + t * d;
+    double d2 = CGAL::squared_distance(p, q);
+    if (d2 < best2) best2 = d2, best = q;
+  }
+  return best;
+}
+
+bool AabbDomain::patch_is_curved(int patch) const {
+  auto it = patches_.find(patch);
+  return it != patches_.end() && it->second->curved;
 }
 
 bool AabbDomain::is_inside(const Point& p) const {

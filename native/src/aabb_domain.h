@@ -1,6 +1,7 @@
 #pragma once
 // Geometric queries on the PSC (paper 2.7): AABB trees over the surface triangles and the crease
 // segments, the inside test, and closest-point projection.
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,13 @@ class AabbDomain {
   void intersect(const Ray& r, std::vector<SurfaceHit>& hits) const;
 
   SurfaceHit closest_surface_point(const Point& p) const;
+  // Closest point on the triangles of one patch / the segments of one crease (paper 2.5,
+  // "Restriction and Projection", restricted to the vertex's own feature so tags never change).
+  Point closest_point_on_patch(const Point& p, int patch) const;
+  Point closest_point_on_crease(const Point& p, int crease) const;
+  // A patch is curved unless all its triangles lie in one plane; only curved patches move the
+  // mid-nodes of second-order elements.
+  bool patch_is_curved(int patch) const;
   // Distance from `center` to the nearest triangle whose patch is not in `own_patches` (sorted),
   // looking only within `radius`; returns `radius` when there is none closer.
   double distance_to_other_patches(const Point& center, double radius, const std::vector<int>& own_patches) const;
@@ -47,6 +55,13 @@ class AabbDomain {
   SurfaceMesh surface_;
   std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side_of_;
   CGAL::Bbox_3 bbox_;
+  struct PatchPart {
+    std::vector<Triangle> triangles;
+    TriangleTree tree;
+    bool curved = false;
+  };
+  std::map<int, std::unique_ptr<PatchPart>> patches_;
+  std::map<int, std::vector<Segment>> crease_parts_;
 };
 
 }  // namespace fcm

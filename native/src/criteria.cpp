@@ -41,7 +41,42 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
   return result;
 }
 
-Assessment assess_cell(const Criteria& criteria, CellHandle c) {
+double dihedral_between_facets(CellHandle c, int i, int j) {
+  // The shared edge is (k, l); the facets opposite i and j contain it and the vertices j and i.
+  int k = 0;
+  while (k == i || k == j) ++k;
+  int l = 6 - i - j - k;
+  Point a = position(c->vertex(k)), b = position(c->vertex(l));
+  Vector axis = b - a;
+  Vector ni = CGAL::cross_product(axis, position(c->vertex(j)) - a);  // in facet i (it contains j)
+  Vector nj = CGAL::cross_product(axis, position(c->vertex(i)) - a);  // in facet j
+  double denominator = std::sqrt(ni.squared_length() * nj.squared_length());
+  if (denominator <= 0) return 180;
+  return std::acos(std::clamp(ni * nj / denominator, -1.0, 1.0)) * 180 / M_PI;
+}
+
+int cap_facet(const RestrictedDelaunay& rd, CellHandle c) {
+  constexpr double kFlatPair = 135;
+  const CellInfo& info = c->info();
+  int best = -1;
+  for (int i = 0; i < 4; ++i) {
+    const FacetInfo& fi = info.facets[i];
+    if (!fi.restricted()) continue;
+    for (int j = i + 1; j < 4; ++j) {
+      const FacetInfo& fj = info.facets[j];
+      if (!fj.restricted()) continue;
+      bool curved_i = rd.domain().patch_is_curved(fi.patch), curved_j = rd.domain().patch_is_curved(fj.patch);
+      if (!curved_i && !curved_j) continue;
+      bool cap = (fi.patch == fj.patch) || dihedral_between_facets(c, i, j) > kFlatPair;
+      if (!cap) continue;
+      for (int f : {i, j})
+        if (best < 0 || info.facets[f].squared_ball_radius > info.facets[best].squared_ball_radius) best = f;
+    }
+  }
+  return best;
+}
+
+Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c) {
   const CellInfo& info = c->info();
   Assessment result;
   const WeightedPoint& apex = c->vertex(0)->point();
@@ -66,6 +101,10 @@ Assessment assess_cell(const Criteria& criteria, CellHandle c) {
     result.defect = Defect::shape;
   else if (volume6 < kFlatVolume * longest2 * std::sqrt(longest2))
     result.defect = Defect::flat;
+  else if ((result.cap_facet = cap_facet(rd, c)) >= 0) {
+    result.defect = Defect::cap;
+    result.priority = c->info().facets[result.cap_facet].squared_ball_radius;
+  }
   return result;
 }
 

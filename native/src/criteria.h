@@ -13,7 +13,7 @@ struct Criteria {
   double cell_radius_edge;
 };
 
-enum class Defect { none, size, approximation, shape, topology, flat };
+enum class Defect { none, size, approximation, shape, topology, flat, cap };
 
 struct Assessment {
   Defect defect = Defect::none;
@@ -21,11 +21,19 @@ struct Assessment {
   double shortest_edge = 0;  // for the min_size guard
   bool bad() const { return defect != Defect::none; }
   bool guarded(const Criteria& c) const { return shortest_edge < c.min_size; }
+  int cap_facet = -1;        // Defect::cap: the restricted facet whose surface center refines it
 };
+
+// Interior dihedral angle (degrees) of cell c at the edge shared by its facets i and j.
+double dihedral_between_facets(CellHandle c, int i, int j);
+// A cap (second-order killer): an inside cell with two restricted facets that would both curve
+// onto the CAD, i.e. on one curved patch, or on curved patches nearly flat to each other (> 135
+// degrees). Returns the index of the largest of those facets, -1 if the cell is no cap.
+int cap_facet(const RestrictedDelaunay& rd, CellHandle c);
 
 // A restricted facet (c, i); must only be called when c->info().facets[i].restricted().
 Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i);
 // A restricted (inside) finite cell.
-Assessment assess_cell(const Criteria& criteria, CellHandle c);
+Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c);
 
 }  // namespace fcm

@@ -11,6 +11,7 @@
 #include "psc.h"
 #include "refinement.h"
 #include "restricted_delaunay.h"
+#include "second_order_check.h"
 #include "volume_extraction.h"
 
 namespace fcm {
@@ -82,6 +83,9 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   progress("output", 0, 1, "extracting tetrahedra");
   result.volume = extract_volume_mesh(rd, protection, stats);
   add_quality_statistics(result.volume, stats);
+  add_second_order_statistics(result.volume, domain, stats);
+  for (const auto& [name, value] : stats.entries())
+    if (name == "mean_edge_length") stats.set("mean_edge_over_max_size", value / parameters.max_size);
   lap("extract");
   stats.set("time_total", std::chrono::duration<double>(Clock::now() - start).count());
   return result;

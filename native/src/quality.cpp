@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "fcm/mesher.h"
 #include "geometry_types.h"
@@ -45,6 +47,23 @@ void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics) {
     min_ratio = std::min(min_ratio, ratio);
     sum_ratio += ratio;
   }
+  // Mean length of the unique edges (each tet edge counted once).
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(6 * count);
+  for (std::size_t t = 0; t < count; ++t)
+    for (const auto& e : kEdges) {
+      int a = mesh.tetrahedra[4 * t + e[0]], b = mesh.tetrahedra[4 * t + e[1]];
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  double total_length = 0;
+  for (auto [a, b] : edges) {
+    const double* x = &mesh.points[3 * a];
+    const double* y = &mesh.points[3 * b];
+    total_length += std::sqrt(CGAL::square(x[0] - y[0]) + CGAL::square(x[1] - y[1]) + CGAL::square(x[2] - y[2]));
+  }
+  statistics.set("mean_edge_length", edges.empty() ? 0 : total_length / edges.size());
   statistics.set("min_dihedral", count ? min_dihedral : 0);
   statistics.set("max_dihedral", count ? max_dihedral : 0);
   statistics.set("tets_dihedral_under_5", static_cast<double>(under[0]));

@@ -18,7 +18,7 @@ void Refinement::consider_facet(CellHandle c, int i) {
 
 void Refinement::consider_cell(CellHandle c) {
   if (!c->info().inside) return;
-  Assessment a = assess_cell(criteria_, c);
+  Assessment a = assess_cell(rd_, criteria_, c);
   if (a.bad() && !a.guarded(criteria_)) cell_queue_.push({a.priority, c->info().id, c, -1});
 }
 
@@ -84,7 +84,7 @@ void Refinement::process(const Task& task) {
     if (!a.bad()) return;
     steiner = facet_steiner_point(rd_, criteria_, c, task.facet);
   } else {
-    if (!c->info().inside || !assess_cell(criteria_, c).bad()) return;
+    if (!c->info().inside || !assess_cell(rd_, criteria_, c).bad()) return;
     steiner = cell_steiner_point(rd_, criteria_, c);
   }
   bool changed = false;
@@ -166,7 +166,7 @@ void Refinement::add_statistics(Statistics& statistics) const {
   long facets_left = 0, cells_left = 0;
   const RegularTriangulation& tr = rd_.triangulation();
   for (auto c = tr.all_cells_begin(); c != tr.all_cells_end(); ++c) {
-    if (c->info().inside && assess_cell(criteria_, c).bad()) ++cells_left;
+    if (c->info().inside && assess_cell(rd_, criteria_, c).bad()) ++cells_left;
     for (int i = 0; i < 4; ++i)
       if (rd_.is_canonical_side(c, i) && c->info().facets[i].restricted() && assess_facet(rd_, criteria_, c, i).bad())
         ++facets_left;

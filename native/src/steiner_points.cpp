@@ -33,6 +33,9 @@ SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& c
 }
 
 SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c) {
+  // A cap is refined on the surface: the center of its largest restricted facet's surface ball.
+  int cap = cap_facet(rd, c);
+  if (cap >= 0) return facet_steiner_point(rd, criteria, c, cap);
   const Point& p = c->info().orthocenter;
   thread_local std::vector<CellHandle> conflicts;
   conflicts.clear();
