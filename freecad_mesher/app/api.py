@@ -8,7 +8,7 @@ from ..core.parameters import MeshParameters
 from .femmesh_writer import build_femmesh
 from .mesh_object import create_mesh_object, is_interleaved_mesh
 from .pipeline import mesh_shape
-from .self_check import check_constraint_nodes
+from .self_check import check_constraint_nodes, small_feature_hint
 
 
 def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progress=None,
@@ -25,8 +25,7 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     shape = _shape_of(part_obj)
     volume_mesh = mesh_shape(shape, parameters, progress=progress, should_cancel=should_cancel)
-    femmesh = build_femmesh(volume_mesh, _material_name(analysis, part_obj))
-    check_constraint_nodes(femmesh, shape, volume_mesh)
+    femmesh = _checked_femmesh(volume_mesh, shape, _material_name(analysis, part_obj), parameters)
     obj = create_mesh_object(doc)
     try:
         obj.Shape = part_obj
@@ -77,9 +76,18 @@ def compute_mesh(mesh_obj, progress=None, should_cancel=None):
 def store_mesh(mesh_obj, volume_mesh):
     """Write a computed VolumeMesh into the object (FemMesh, groups, statistics)."""
     analysis = _analysis_of(mesh_obj)
-    femmesh = build_femmesh(volume_mesh, _material_name(analysis, mesh_obj.Shape))
-    check_constraint_nodes(femmesh, _shape_of(mesh_obj.Shape), volume_mesh)
+    femmesh = _checked_femmesh(volume_mesh, _shape_of(mesh_obj.Shape),
+                               _material_name(analysis, mesh_obj.Shape), parameters_of(mesh_obj))
     _store_result(mesh_obj, femmesh, volume_mesh)
+
+
+def _checked_femmesh(volume_mesh, shape, volume_group_name, parameters):
+    femmesh = build_femmesh(volume_mesh, volume_group_name)
+    try:
+        check_constraint_nodes(femmesh, shape, volume_mesh)
+    except MeshingError as error:
+        raise MeshingError(f"{error}{small_feature_hint(shape.Edges, parameters.min_size)}") from None
+    return femmesh
 
 
 def _store_parameters(obj, parameters):

@@ -9,7 +9,7 @@ from ..core.errors import MesherCrashedError, MeshingError
 from ..core.medit import read_mesh, write_mesh
 from ..core.native_runner import run_mesher
 from .inventory import take_inventory
-from .self_check import check_volume_mesh
+from .self_check import check_volume_mesh, small_feature_hint
 from .tessellation import tessellate
 from .volume_mesh import build_volume_mesh
 
@@ -54,7 +54,12 @@ def _mesh_in(folder, inventory, surface, parameters, report, should_cancel, exec
     report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
     stats["tessellation_deflection"] = surface.deflection
     stats["psc_triangles"] = len(surface.triangles)
-    volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
-    stats["mesh_volume"] = check_volume_mesh(volume_mesh, inventory.solids[0].Volume, inventory.diagonal)
+    try:
+        volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
+        stats["mesh_volume"] = check_volume_mesh(volume_mesh, inventory.solids[0].Volume,
+                                                 inventory.diagonal)
+    except MeshingError as error:
+        raise type(error)(f"{error}{small_feature_hint(inventory.edges, parameters.min_size)}") from None
     stats["cad_volume"] = inventory.solids[0].Volume
     return volume_mesh
+

@@ -46,3 +46,15 @@ def check_constraint_nodes(femmesh, shape, volume_mesh):
                 f"{len(missed)} of the {len(expected)} mesh nodes on Face{patch} are farther from the "
                 f"face than its tolerance, so constraints on Face{patch} would miss them"
             )
+
+
+def small_feature_hint(edges, min_size):
+    """A sentence naming the edges shorter than min_size (features the mesher cannot resolve,
+    the usual cause of a failed check), or "" when there are none."""
+    short = [(number, edge.Length) for number, edge in enumerate(edges, start=1)
+             if not edge.Degenerated and edge.Length < min_size]
+    if not short:
+        return ""
+    listed = ", ".join(f"Edge{n} ({length:.3g} mm)" for n, length in short[:5])
+    return (f". The part has {len(short)} edge(s) shorter than min_size = {min_size:g} mm: {listed};"
+            f" remove such slivers (Part > Defeaturing) or lower min_size")

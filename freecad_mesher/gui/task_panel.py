@@ -256,7 +256,8 @@ class MeshTaskPanel:
         last = self._last_logged.get(phase)
         if last is None or seconds - last >= _LOG_INTERVAL_S or (total and done >= total):
             self._last_logged[phase] = seconds
-            self.log(f"{phase} {done}/{total} {text}".rstrip(), seconds=seconds)
+            count = f" {done}/{total}" if total > 1 else ""
+            self.log(f"{phase}{count}: {text}" if text else f"{phase}{count}", seconds=seconds)
 
     def set_busy(self, busy):
         self.form.parameters_group.setEnabled(not busy)

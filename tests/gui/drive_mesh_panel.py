@@ -12,7 +12,7 @@ import time
 
 import FreeCAD
 import FreeCADGui
-from PySide import QtGui
+from PySide import QtCore, QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
 from driver_support import (Driver, child_processes, double_click_tree_item, find_widget,  # noqa: E402
@@ -20,13 +20,18 @@ from driver_support import (Driver, child_processes, double_click_tree_item, fin
 
 Buttons = QtGui.QDialogButtonBox
 PANEL = "MeshInterleavedPanel"
-MESH_SIZE = "4 mm"
+MESH_SIZE_MM = 2.5
+MESH_SIZE = f"{MESH_SIZE_MM:g} mm"
 
 
 def main(driver):
     window = FreeCADGui.getMainWindow()
     window.resize(1400, 900)
+    # Echo doCommand lines in the Python console (what a user sees with that option on).
+    FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Macro").SetBool("ScriptToPyConsole", True)
     document, box, analysis = make_document()
+    combo = window.findChild(QtGui.QDockWidget, "Combo View")
+    window.resizeDocks([combo], [440], QtCore.Qt.Horizontal)
     FreeCADGui.activateWorkbench("FemMesherWorkbench")
     driver.spin(0.5)
     check_toolbar(driver, window, "FEM Mesher", "our workbench")
@@ -52,7 +57,7 @@ def main(driver):
     driver.check("first mesh finished", status(panel).startswith("Meshed"), status(panel))
     driver.result["first_mesh_s"] = round(seconds, 2)
     driver.check("MaxSize written from the panel",
-                 abs(mesh.MaxSize.getValueAs("mm").Value - 4.0) < 1e-9, str(mesh.MaxSize))
+                 has_size(mesh, MESH_SIZE_MM), str(mesh.MaxSize))
     femmesh = mesh.FemMesh
     counts = {"nodes": femmesh.NodeCount, "volumes": femmesh.VolumeCount, "faces": femmesh.FaceCount}
     driver.result["counts"] = counts
@@ -67,9 +72,25 @@ def main(driver):
     driver.check("histogram is shown", not panel.findChild(QtGui.QLabel, "histogram_label").pixmap().isNull())
     log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
     driver.check("log shows the mesher's progress", "Done:" in log_text and "s " in log_text, log_text[-600:])
+    console = find_widget(window, "Gui::PythonConsole", visible=False)
+    console_text = console.toPlainText() if console is not None else ""
+    for line in ("mesh = freecad_mesher.app.mesh_object.create_mesh_object(App.ActiveDocument)",
+                 f"mesh.Shape = App.ActiveDocument.{box.Name}",
+                 f"App.ActiveDocument.{analysis.Name}.addObject(mesh)",
+                 f"App.ActiveDocument.{mesh.Name}.MaxSize = '{MESH_SIZE}'"):
+        driver.check(f"console shows: {line}", line in console_text, console_text[-1500:])
+
+    driver.step("highlight in the panel")
+    highlight = panel.findChild(QtGui.QPushButton, "highlight_button")
+    highlight.click()
+    driver.spin(0.3)
+    driver.check("panel highlight adds the overlay", overlay_count(mesh) == 1, overlay_count(mesh))
     FreeCADGui.SendMsgToActiveView("ViewFit")
-    driver.grab(window, "mesh_panel_window.png")
+    driver.grab_screen(window, "mesh_panel_window.png")
     driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel.png")
+    highlight.click()
+    driver.check("panel highlight off removes it", overlay_count(mesh) == 0, overlay_count(mesh))
+    check_failure_keeps_mesh(driver, window, panel, mesh, counts)
 
     driver.step("OK")
     task_button(window, Buttons.Ok).click()
@@ -88,8 +109,29 @@ def main(driver):
     check_save_and_reopen(driver, document, mesh, counts)
 
 
+def check_failure_keeps_mesh(driver, window, panel, mesh, counts):
+    driver.step("a failing run (executable preference pointing nowhere) keeps the mesh")
+    parameters = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/FemMesher")
+    parameters.SetString("MesherExecutable", "/nonexistent/fcm-tet")
+    type_quantity(panel, "max_size", "3 mm")
+    task_button(window, Buttons.Apply).click()
+    driver.wait_until(lambda: not status(panel).startswith("Meshing"), 30, "the failing run")
+    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+    driver.check("failure reported in the panel", status(panel).startswith("Failed (MesherExecutableError)")
+                 and "/nonexistent/fcm-tet" in log_text, [status(panel), log_text[-300:]])
+    driver.check("failure keeps the mesh and MaxSize", mesh.FemMesh.VolumeCount == counts["volumes"]
+                 and has_size(mesh, MESH_SIZE_MM), str(mesh.MaxSize))
+    parameters.RemString("MesherExecutable")
+    type_quantity(panel, "max_size", MESH_SIZE)
+
+
+def overlay_count(mesh):
+    root = mesh.ViewObject.RootNode
+    return sum(root.getChild(i).getName() == "FemMesherWorstTets" for i in range(root.getNumChildren()))
+
+
 def check_stop_and_cancel(driver, window, document, mesh, counts):
-    long_size = os.environ.get("FCM_GUI_LONG_SIZE", "0.25 mm")
+    long_size = os.environ.get("FCM_GUI_LONG_SIZE", "0.3 mm")
     for how in ("Stop", "Cancel"):
         driver.step(f"double-click, long mesh, {how}")
         FreeCADGui.Selection.clearSelection()
@@ -118,7 +160,7 @@ def check_stop_and_cancel(driver, window, document, mesh, counts):
         driver.check(f"{how}: previous mesh kept", mesh.FemMesh.VolumeCount == counts["volumes"]
                      and mesh.FemMesh.NodeCount == counts["nodes"])
         driver.check(f"{how}: previous MaxSize kept",
-                     abs(mesh.MaxSize.getValueAs("mm").Value - 4.0) < 1e-9, str(mesh.MaxSize))
+                     has_size(mesh, MESH_SIZE_MM), str(mesh.MaxSize))
         if how == "Stop":
             driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel_stopped.png")
             task_button(window, Buttons.Cancel).click()
@@ -145,19 +187,19 @@ def check_quality_report(driver, window, document, mesh):
     driver.check("report shows the tets under 15°",
                  any(t.startswith(f"{report['tets_under_15']}") for t in texts), report["tets_under_15"])
     threshold = dialog.findChild(QtGui.QDoubleSpinBox)
-    # Highlight at a threshold that catches some tets on any mesh: the 2nd percentile of the angles.
-    cutoff = max(report["min_dihedral"] + 0.5, percentile_angle(report["dihedral_histogram"], 0.02))
-    threshold.setValue(cutoff)
+    if not report["tets_under_15"]:  # a threshold that catches a few tets of any mesh
+        threshold.setValue(percentile_angle(report["dihedral_histogram"], 0.01))
     [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Highlight"][0].click()
     driver.spin(0.5)
+    driver.check("report highlight adds the overlay", overlay_count(mesh) == 1, overlay_count(mesh))
     status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "highlighted" in t.text()]
     driver.check("highlight reports a count", bool(status_text), status_text)
     driver.result["highlight"] = status_text
     driver.grab(dialog, "quality_report.png")
-    mesh.ViewObject.Transparency = 0
     FreeCADGui.Selection.clearSelection()
     driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "quality_highlight_3d_view.png")
     [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Clear"][0].click()
+    driver.check("report clear removes the overlay", overlay_count(mesh) == 0, overlay_count(mesh))
     dialog.close()
 
 
@@ -202,8 +244,6 @@ def check_preferences(driver, window, document, box):
         finally:
             dialog.reject()
 
-    QtGui.QApplication.instance().processEvents()
-    from PySide import QtCore
     QtCore.QTimer.singleShot(1500, inspect_page)
     FreeCADGui.showPreferences("FEM", preference_page_index())
     driver.check("preferences page is registered under FEM", seen.get("page"), seen)
@@ -255,9 +295,11 @@ def make_document():
     import FemGui
     import ObjectsFem
 
+    import Part
+
     document = FreeCAD.newDocument("GuiTest")
-    box = document.addObject("Part::Box", "Box")
-    box.Length, box.Width, box.Height = 20.0, 10.0, 5.0
+    box = document.addObject("Part::Feature", "Block")  # a 20 x 10 x 5 block with a bore
+    box.Shape = Part.makeBox(20, 10, 5).cut(Part.makeCylinder(2.5, 5, FreeCAD.Vector(10, 5, 0)))
     analysis = ObjectsFem.makeAnalysis(document, "Analysis")
     document.recompute()
     FemGui.setActiveAnalysis(analysis)
@@ -299,6 +341,10 @@ def type_quantity(panel, name, text):
     value = spin_box.property("value")
     if abs(value.getValueAs("mm").Value - FreeCAD.Units.Quantity(text).getValueAs("mm").Value) > 1e-9:
         raise AssertionError(f"{name} shows {value} after typing {text!r}")
+
+
+def has_size(mesh, millimetres):
+    return abs(mesh.MaxSize.getValueAs("mm").Value - millimetres) < 1e-9
 
 
 def status(panel):

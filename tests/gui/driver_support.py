@@ -85,6 +85,14 @@ class Driver:
         self.result["screenshots"].append(path)
         return path
 
+    def grab_screen(self, window, name):
+        """The window as the screen shows it, 3D view included (QWidget.grab misses OpenGL)."""
+        self.spin(0.5)
+        path = os.path.join(self.screenshot_folder, name)
+        QtGui.QGuiApplication.primaryScreen().grabWindow(window.winId()).save(path)
+        self.result["screenshots"].append(path)
+        return path
+
     def save_view(self, view, name, width=1000, height=700):
         self.spin(0.3)
         path = os.path.join(self.screenshot_folder, name)
