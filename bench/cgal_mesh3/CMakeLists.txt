@@ -1,0 +1,11 @@
+cmake_minimum_required(VERSION 3.16)
+project(bench_cgal_mesh3 CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_package(CGAL 5.5 REQUIRED)
+add_executable(cgal-mesh3 main.cpp)
+# Sequential build (no CGAL_LINKED_WITH_TBB / Parallel_tag): single-threaded Mesh_3.
+target_link_libraries(cgal-mesh3 PRIVATE CGAL::CGAL)

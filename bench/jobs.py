@@ -1,0 +1,261 @@
+"""One meshing job in its own process (run.py starts one per mesher x part x size):
+
+    python bench/jobs.py MESHER PART_JSON MAX_SIZE OUT_PREFIX
+
+Loads the part (not timed), runs the whole meshing job of MESHER (timed: wall and CPU), writes
+OUT_PREFIX.npz (nodes (n, 3), tets (t, 4), 0-based) and OUT_PREFIX.json (times, versions,
+the mesher's own statistics, the resident memory before the job). Quality is measured by run.py,
+with the same function for every mesher.
+
+What the timed section holds, per mesher (the results table repeats it):
+  ours        mesh_shape(): B-rep inventory, tagged tessellation, PSC file, fcm-tet subprocess,
+              reading its output, snapping boundary nodes onto the CAD, the quality report
+  cgal        the same inventory + tessellation + PSC file, the cgal-mesh3 subprocess
+              (domain, refinement, ODT, perturb, exude, MEDIT output), reading its output
+  gmsh_del    1D + 2D + 3D (Delaunay, Algorithm3D=1) + default optimisation, nodes/tets to numpy
+  gmsh_hxt    1D + 2D + 3D (HXT, Algorithm3D=10) + Optimize, nodes/tets to numpy
+  netgen      OCCGeometry.GenerateMesh(maxh) (surface, volume, optimisation), nodes/tets to numpy
+  tetgen      Gmsh 1D + 2D surface of the STEP, then TetGen -pq -a<V> (V = volume of the regular
+              tet of edge max_size) through the `tetgen` package, nodes/tets to numpy
+"""
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+for _key, _value in common.SINGLE_THREAD_ENV.items():
+    os.environ[_key] = _value
+
+import numpy as np  # noqa: E402
+
+MESHERS = ("ours", "gmsh_del", "gmsh_hxt", "netgen", "cgal", "tetgen")
+
+
+def rss_mib():
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def cpu_seconds():
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+class Timer:
+    def __enter__(self):
+        self.wall0, self.cpu0 = time.perf_counter(), cpu_seconds()
+        return self
+
+    def __exit__(self, *exc):
+        self.wall = time.perf_counter() - self.wall0
+        self.cpu = cpu_seconds() - self.cpu0
+
+
+# ---------------------------------------------------------------- ours and CGAL (FreeCAD side)
+
+def _freecad_shape(part):
+    common.add_ours_to_path()
+    common.add_freecad_to_path()
+    import FreeCAD  # noqa: F401
+    import Part
+    shape = Part.read(part["brep"])
+    return shape, FreeCAD
+
+
+def load_ours(part, h):
+    shape, FreeCAD = _freecad_shape(part)
+    from freecad_mesher.app.pipeline import mesh_shape
+    from freecad_mesher.core.parameters import MeshParameters
+    executable = common.ours_executable()
+    version = subprocess.run([executable, "--version"], capture_output=True, text=True).stdout.strip()
+
+    def job():
+        parameters = MeshParameters(max_size=h, element_order="1st")
+        mesh = mesh_shape(shape, parameters, executable=executable)
+        stats = dict(mesh.native_stats)
+        return mesh.nodes, mesh.volumes, {"native_stats": stats,
+                                          "mesh_step_s": stats.get("time_total"),
+                                          "parameters": parameters.native_arguments()}
+    return job, {"version": version, "freecad": ".".join(FreeCAD.Version()[:3])}
+
+
+def cgal_arguments(h):
+    """Our max_size is an edge length; CGAL's facet and cell sizes are circumradii. Map h to the
+    circumradius of the equilateral triangle / regular tet of edge h; edge_size (distance of
+    protecting balls on features) is h itself; facet distance and radius-edge as ours."""
+    return ["--edge-size", repr(h), "--facet-size", repr(h / math.sqrt(3.0)),
+            "--facet-distance", repr(h / 10.0), "--cell-size", repr(h * math.sqrt(6.0) / 4.0),
+            "--facet-angle", "25", "--cell-radius-edge", "2", "--seed", "0"]
+
+
+def load_cgal(part, h, workdir):
+    shape, FreeCAD = _freecad_shape(part)
+    from freecad_mesher.app.inventory import take_inventory
+    from freecad_mesher.app.tessellation import tessellate
+    from freecad_mesher.core.medit import read_mesh, write_mesh
+    driver = common.CGAL_DRIVER
+    version = subprocess.run([driver, "--version"], capture_output=True, text=True).stdout.strip()
+    psc = os.path.join(workdir, "cgal_input.mesh")
+    output = os.path.join(workdir, "cgal_output.mesh")
+
+    def job():
+        t0 = time.perf_counter()
+        surface = tessellate(take_inventory(shape), h)
+        write_mesh(psc, surface.to_medit())
+        t_tessellation = time.perf_counter() - t0
+        run = subprocess.run([driver, psc, output, *cgal_arguments(h)], capture_output=True, text=True)
+        if run.returncode != 0:
+            raise RuntimeError(f"cgal-mesh3 exit {run.returncode}: {run.stderr.strip()[-300:]}")
+        stats = json.loads([line for line in run.stdout.splitlines() if line.startswith("STATS ")][-1][6:])
+        mesh = read_mesh(output)
+        stats["time_tessellation"] = t_tessellation
+        stats["psc_triangles"] = len(surface.triangles)
+        return mesh.vertices, mesh.tetrahedra, {"native_stats": stats, "mesh_step_s": stats["time_total"],
+                                                "parameters": cgal_arguments(h)}
+    return job, {"version": version, "freecad": ".".join(FreeCAD.Version()[:3])}
+
+
+# ---------------------------------------------------------------- Gmsh, Netgen, TetGen
+
+def _gmsh_session(part):
+    import gmsh
+    gmsh.initialize(["-noenv"])
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.option.setNumber("General.NumThreads", 1)
+    for dim in ("1D", "2D", "3D"):
+        gmsh.option.setNumber(f"Mesh.MaxNumThreads{dim}", 1)
+    gmsh.model.add(part["name"])
+    gmsh.model.occ.importShapes(part["step"])
+    gmsh.model.occ.synchronize()
+    return gmsh
+
+
+def _gmsh_nodes(gmsh):
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    index = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
+    index[tags.astype(np.int64)] = np.arange(len(tags))
+    return coords.reshape(-1, 3), index
+
+
+def load_gmsh(part, h, algorithm):
+    gmsh = _gmsh_session(part)
+
+    def job():
+        gmsh.option.setNumber("Mesh.MeshSizeMax", h)
+        gmsh.option.setNumber("Mesh.Algorithm3D", algorithm)
+        gmsh.option.setNumber("Mesh.Optimize", 1)
+        t0 = time.perf_counter()
+        gmsh.model.mesh.generate(2)
+        t1 = time.perf_counter()
+        gmsh.model.mesh.generate(3)
+        t2 = time.perf_counter()
+        nodes, index = _gmsh_nodes(gmsh)
+        tets = []
+        for element_type, _, node_tags in zip(*gmsh.model.mesh.getElements(3)):
+            if element_type != 4:
+                raise RuntimeError(f"Gmsh made 3D elements of type {element_type}, not tets")
+            tets.append(index[node_tags.astype(np.int64)].reshape(-1, 4))
+        if not tets:
+            raise RuntimeError("Gmsh made no tetrahedra")
+        return nodes, np.vstack(tets), {"mesh_step_s": t2 - t1, "surface_s": t1 - t0,
+                                        "parameters": {"Mesh.MeshSizeMax": h, "Mesh.Algorithm3D": algorithm,
+                                                       "Mesh.Optimize": 1}}
+    return job, {"version": gmsh.__version__}
+
+
+def load_netgen(part, h):
+    import netgen
+    import pyngcore
+    from netgen.occ import OCCGeometry
+    pyngcore.SetNumThreads(1)
+    geometry = OCCGeometry(part["step"])
+
+    def job():
+        mesh = geometry.GenerateMesh(maxh=h)
+        nodes = np.array([point.p for point in mesh.Points()], dtype=float)
+        tets = mesh.Elements3D().NumPy()["nodes"].astype(np.int64) - 1  # Netgen points are 1-based
+        if tets.shape[1] != 4:
+            raise RuntimeError(f"Netgen made elements with {tets.shape[1]} nodes")
+        return nodes, tets, {"parameters": {"maxh": h}}
+    return job, {"version": netgen.__version__, "threads": pyngcore.GetNumThreads()}
+
+
+def tetgen_switches(h):
+    return "pqa%.6gQ" % (h ** 3 / (6.0 * math.sqrt(2.0)))
+
+
+def load_tetgen(part, h):
+    import tetgen
+    gmsh = _gmsh_session(part)
+
+    def job():
+        gmsh.option.setNumber("Mesh.MeshSizeMax", h)
+        t0 = time.perf_counter()
+        gmsh.model.mesh.generate(2)
+        nodes, index = _gmsh_nodes(gmsh)
+        triangles = []
+        for element_type, _, node_tags in zip(*gmsh.model.mesh.getElements(2)):
+            if element_type != 2:
+                raise RuntimeError(f"Gmsh made 2D elements of type {element_type}, not triangles")
+            triangles.append(index[node_tags.astype(np.int64)].reshape(-1, 3))
+        triangles = np.vstack(triangles)
+        used = np.unique(triangles)
+        remap = np.full(len(nodes), -1, dtype=np.int64)
+        remap[used] = np.arange(len(used))
+        t1 = time.perf_counter()
+        result = tetgen.TetGen(nodes[used], remap[triangles]).tetrahedralize(switches=tetgen_switches(h))
+        t2 = time.perf_counter()
+        return np.asarray(result[0], dtype=float), np.asarray(result[1], dtype=np.int64), {
+            "mesh_step_s": t2 - t1, "surface_s": t1 - t0, "surface_triangles": len(triangles),
+            "parameters": {"gmsh Mesh.MeshSizeMax": h, "switches": tetgen_switches(h)}}
+    return job, {"version": f"tetgen (PyPI) {tetgen.__version__}", "gmsh": gmsh.__version__}
+
+
+def main(argv):
+    mesher, part_json, h, prefix = argv[1], argv[2], float(argv[3]), argv[4]
+    with open(part_json) as stream:
+        part = json.load(stream)
+    workdir = os.path.dirname(prefix)
+    meta = {"mesher": mesher, "part": part["name"], "max_size": h, "pid": os.getpid()}
+    with Timer() as load:
+        if mesher == "ours":
+            job, info = load_ours(part, h)
+        elif mesher == "cgal":
+            job, info = load_cgal(part, h, workdir)
+        elif mesher == "gmsh_del":
+            job, info = load_gmsh(part, h, 1)
+        elif mesher == "gmsh_hxt":
+            job, info = load_gmsh(part, h, 10)
+        elif mesher == "netgen":
+            job, info = load_netgen(part, h)
+        elif mesher == "tetgen":
+            job, info = load_tetgen(part, h)
+        else:
+            raise SystemExit(f"unknown mesher {mesher!r}; known: {', '.join(MESHERS)}")
+    meta.update(info)
+    meta["load_s"] = load.wall
+    meta["rss_before_job_mib"] = rss_mib()
+    with Timer() as timed:
+        nodes, tets, details = job()
+    meta.update(details)
+    meta["wall_s"] = timed.wall
+    meta["cpu_s"] = timed.cpu
+    meta["children_max_rss_mib"] = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+    np.savez(prefix + ".npz", nodes=np.asarray(nodes, dtype=float), tets=np.asarray(tets, dtype=np.int64))
+    with open(prefix + ".json", "w") as out:
+        json.dump(meta, out, indent=1, default=str)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
