@@ -50,7 +50,7 @@ class QualityDialog(QtGui.QDialog):
         self.threshold.setSuffix(" °")
         self.threshold.setValue(mesh_quality.DEFAULT_THRESHOLD_DEG)
         self.threshold.setToolTip("Tetrahedra whose smallest dihedral angle is below this are "
-                                  "painted red in the 3D view and their nodes marked")
+                                  "shown in red inside the see-through mesh in the 3D view")
         row.addWidget(self.threshold)
         self.highlight_button = QtGui.QPushButton("Highlight")
         self.highlight_button.clicked.connect(self.highlight)
@@ -95,8 +95,8 @@ class QualityDialog(QtGui.QDialog):
         threshold = self.threshold.value()
         count = mesh_quality.highlight_worst(self.obj.ViewObject, self.quality, threshold)
         self.highlight_status.setText(
-            f"{count} tetrahedra with an angle under {threshold:g}° highlighted (red faces, "
-            f"marked nodes)." if count else f"No tetrahedron has an angle under {threshold:g}°.")
+            f"{count} tetrahedra with an angle under {threshold:g}° shown in red inside the "
+            f"see-through mesh." if count else f"No tetrahedron has an angle under {threshold:g}°.")
 
     def clear_highlight(self):
         if self.obj.ViewObject is not None:

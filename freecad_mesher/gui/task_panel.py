@@ -273,10 +273,11 @@ class MeshTaskPanel:
         self.form.status_label.setText(text)
 
     def log(self, text, color=None, seconds=None):
-        if seconds is None:
-            seconds = self.job.elapsed if self.job is not None else 0.0
+        if seconds is None and self.job is not None:
+            seconds = self.job.elapsed
         escaped = _escape(text)
-        line = f'<span style="color:#1f5fa8">{seconds:6.1f} s</span>  '
+        stamp = f"{seconds:6.1f} s" if seconds is not None else "&nbsp;" * 8
+        line = f'<span style="color:#1f5fa8">{stamp}</span>  '
         line += f'<span style="color:{color}">{escaped}</span>' if color else escaped
         self.form.log.appendHtml(line)
 
@@ -309,7 +310,7 @@ class MeshTaskPanel:
             return
         if on:
             count = mesh_quality.highlight_worst(view_object, self.quality)
-            self.log(f"{count} tetrahedra under 15° highlighted in the 3D view.")
+            self.log(f"{count} tetrahedra under 15° shown in red inside the see-through mesh.")
         else:
             mesh_quality.clear_highlight(view_object)
 

@@ -35,6 +35,7 @@ class ViewProviderInterleavedMesh:
         created, self.created_by_command = getattr(self, "created_by_command", False), False
         self.panel = MeshTaskPanel(view_object.Object, created=created)
         view_object.show()
+        self.hidden_part = _hide(getattr(view_object.Object, "Shape", None))  # it would cover the mesh
         FreeCADGui.Control.showDialog(self.panel)
         return True
 
@@ -45,6 +46,13 @@ class ViewProviderInterleavedMesh:
         if panel is not None and panel.running:
             panel.stop()  # the dialog is closed from outside (document closed, another edit)
         FreeCADGui.Control.closeDialog()
+        part, self.hidden_part = getattr(self, "hidden_part", None), None
+        obj = view_object.Object
+        try:
+            if part is not None and not obj.FemMesh.VolumeCount:
+                part.ViewObject.Visibility = True  # no mesh to look at: show the part again
+        except ReferenceError:
+            pass  # the part or the mesh was deleted meanwhile
         return True
 
     def doubleClicked(self, view_object):
@@ -76,6 +84,15 @@ class ViewProviderInterleavedMesh:
 
     def loads(self, state):
         return None
+
+
+def _hide(part):
+    """Hide `part` if it is shown; returns it then, else None."""
+    view_object = getattr(part, "ViewObject", None)
+    if view_object is None or not view_object.Visibility:
+        return None
+    view_object.Visibility = False
+    return part
 
 
 def _show_report(obj):

@@ -26,7 +26,7 @@ MESH_SIZE = f"{MESH_SIZE_MM:g} mm"
 
 def main(driver):
     window = FreeCADGui.getMainWindow()
-    window.resize(1400, 900)
+    window.resize(1500, 940)
     # Echo doCommand lines in the Python console (what a user sees with that option on).
     FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Macro").SetBool("ScriptToPyConsole", True)
     document, box, analysis = make_document()
@@ -96,8 +96,9 @@ def main(driver):
     task_button(window, Buttons.Ok).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the panel to close")
     driver.check("OK kept the mesh", mesh.FemMesh.VolumeCount == counts["volumes"])
+    driver.check("part hidden after meshing, the mesh shown", not box.ViewObject.Visibility
+                 and mesh.ViewObject.Visibility)
     FreeCADGui.Selection.clearSelection()
-    box.ViewObject.Visibility = False
     FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
     FreeCADGui.SendMsgToActiveView("ViewFit")
     driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "mesh_3d_view.png")
@@ -192,7 +193,7 @@ def check_quality_report(driver, window, document, mesh):
     [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Highlight"][0].click()
     driver.spin(0.5)
     driver.check("report highlight adds the overlay", overlay_count(mesh) == 1, overlay_count(mesh))
-    status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "highlighted" in t.text()]
+    status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "shown in red" in t.text()]
     driver.check("highlight reports a count", bool(status_text), status_text)
     driver.result["highlight"] = status_text
     driver.grab(dialog, "quality_report.png")
@@ -211,6 +212,7 @@ def check_preferences(driver, window, document, box):
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, box.Name)
     before = {o.Name for o in document.Objects}
+    box.ViewObject.Visibility = True
     FreeCADGui.runCommand("FemMesher_MeshInterleaved")
     panel = wait_for_panel(driver, window)
     created = [o for o in document.Objects if o.Name not in before]
@@ -225,6 +227,7 @@ def check_preferences(driver, window, document, box):
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
     driver.check("Cancel on a new, unmeshed object removes it",
                  created_name and document.getObject(created_name) is None, created_name)
+    driver.check("and shows the part again (hidden while the panel was open)", box.ViewObject.Visibility)
     parameters.RemInt("DefaultElementOrder")
     parameters.RemFloat("DefaultSizeFraction")
     del panel
