@@ -24,6 +24,19 @@ TIMEOUT_S = 240  # the driver's own watchdog ends FreeCAD after 150 s
 SCREEN = "-screen 0 1600x1000x24"
 
 
+# Run by freecadcmd (the add-on linked into the fresh profile's Mod folder): a document meshed
+# without any GUI, which the GUI must then show with our view provider.
+_FREECADCMD_DOCUMENT = """
+import FreeCAD, Part, freecad_mesher
+doc = FreeCAD.newDocument("MadeInFreeCADCmd")
+part = doc.addObject("Part::Feature", "Block")
+part.Shape = Part.makeBox(20, 10, 5)
+doc.recompute()
+freecad_mesher.make_mesh(doc, part, max_size=4.0, element_order="1st")
+doc.saveAs({path!r})
+"""
+
+
 @pytest.fixture(scope="module")
 def gui_run(tmp_path_factory):
     missing = [tool for tool in ("xvfb-run", "Xvfb", "freecad") if shutil.which(tool) is None]
@@ -37,12 +50,17 @@ def gui_run(tmp_path_factory):
     shots = os.environ.get("FREECAD_MESHER_SCREENSHOTS") or str(folder / "screenshots")
     os.makedirs(shots, exist_ok=True)
     result_path = folder / "result.json"
-    env = {**os.environ,
-           "HOME": str(folder / "home"),  # a fresh FreeCAD profile, the user's is not touched
+    home = {**os.environ, "HOME": str(folder / "home")}  # a fresh FreeCAD profile, not the user's
+    made_in_freecadcmd = folder / "made_in_freecadcmd.FCStd"
+    script = folder / "make_document.py"
+    script.write_text(_FREECADCMD_DOCUMENT.format(path=str(made_in_freecadcmd)))
+    subprocess.run(["freecadcmd", str(script)], cwd=folder, env=home, capture_output=True, timeout=120)
+    env = {**home,
            "QTWEBENGINE_DISABLE_SANDBOX": "1",  # the Start page's web view refuses root otherwise
            "FCM_GUI_DRIVER": str(DRIVER), "FCM_GUI_RESULT": str(result_path),
            "FCM_GUI_SCREENSHOTS": os.path.abspath(shots),
-           "FCM_GUI_SAVE": str(folder / "saved.FCStd")}
+           "FCM_GUI_SAVE": str(folder / "saved.FCStd"),
+           "FCM_GUI_CMD_DOC": str(made_in_freecadcmd)}
     process = subprocess.Popen(["xvfb-run", "-a", "-s", SCREEN, "freecad", str(DRIVER)],
                                cwd=folder, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                text=True, start_new_session=True)
@@ -112,7 +130,8 @@ def test_a_failing_run_is_reported_and_keeps_the_old_mesh(gui_run):
 def test_quality_report_and_worst_elements_in_the_3d_view(gui_run):
     assert_checks(gui_run, "report shows the minimum dihedral", "report shows the tets under 15°",
                   "highlight reports a count", "report highlight adds the overlay",
-                  "report clear removes the overlay", "panel highlight adds the overlay",
+                  "report clear removes the overlay", "panel highlight button says how many",
+                  "panel highlight adds the overlay",
                   "panel highlight off removes it")
 
 
@@ -130,6 +149,13 @@ def test_our_toolbar_is_in_the_fem_workbench(gui_run):
 def test_save_reopen_and_clear(gui_run):
     assert_checks(gui_run, "reopened: mesh counts", "reopened: parameters", "reopened: our view provider",
                   "clear mesh empties the object")
+
+
+def test_a_document_meshed_in_freecadcmd_gets_our_view_provider(gui_run):
+    assert_checks(gui_run, "FreeCADCmd document: mesh restored",
+                  "FreeCADCmd document: our view provider adopted it",
+                  "FreeCADCmd document: double-click opens the panel",
+                  "FreeCADCmd document: Cancel keeps a mesh it did not create")
 
 
 def test_screenshots_were_taken(gui_run):

@@ -33,7 +33,7 @@ def histogram_png(counts, width_px=460, height_px=220, title="Dihedral angles"):
     axes.set_ylabel("angles (log)", fontsize=8)
     axes.set_title(title, fontsize=9)
     axes.tick_params(labelsize=7)
-    figure.tight_layout(pad=0.4)
+    figure.tight_layout(pad=0.9)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi)
     return buffer.getvalue()

@@ -63,7 +63,8 @@ def highlight_worst(view_object, quality, threshold_deg=DEFAULT_THRESHOLD_DEG):
     """
     clear_highlight(view_object)
     rows = quality.worst(threshold_deg)
-    if len(rows) == 0:
+    count = len(rows)
+    if count == 0:
         return 0
     from pivy import coin
 
@@ -71,28 +72,19 @@ def highlight_worst(view_object, quality, threshold_deg=DEFAULT_THRESHOLD_DEG):
     overlay = coin.SoSeparator()
     overlay.setName(_OVERLAY_NAME)
     coordinates = coin.SoCoordinate3()
-    coordinates.point.setValues(0, 4 * len(rows), corners.reshape(-1, 3).tolist())
+    coordinates.point.setValues(0, 4 * count, corners.reshape(-1, 3).tolist())
     overlay.addChild(coordinates)
     hints = coin.SoShapeHints()  # both sides lit: the tets' faces are not consistently wound
     hints.vertexOrdering = coin.SoShapeHints.UNKNOWN_ORDERING
     overlay.addChild(hints)
-    material = coin.SoMaterial()
-    material.diffuseColor = HIGHLIGHT_COLOR
-    material.emissiveColor = tuple(0.35 * c for c in HIGHLIGHT_COLOR)
-    overlay.addChild(material)
-    faces = coin.SoIndexedFaceSet()
-    faces.coordIndex.setValues(0, 16 * len(rows), _tet_indices(len(rows), _TET_FACES))
-    overlay.addChild(faces)
-    edge_material = coin.SoMaterial()
-    edge_material.diffuseColor = (0.0, 0.0, 0.0)
-    overlay.addChild(edge_material)
-    edges = coin.SoIndexedLineSet()
-    edges.coordIndex.setValues(0, 18 * len(rows), _tet_indices(len(rows), _TET_EDGES))
-    overlay.addChild(edges)
+    overlay.addChild(_material(HIGHLIGHT_COLOR, glow=0.35))
+    overlay.addChild(_indexed(coin.SoIndexedFaceSet(), _tet_indices(count, _TET_FACES)))
+    overlay.addChild(_material((0.0, 0.0, 0.0)))
+    overlay.addChild(_indexed(coin.SoIndexedLineSet(), _tet_indices(count, _TET_EDGES)))
     view_object.RootNode.addChild(overlay)
-    _saved_transparency[id(view_object.Object)] = view_object.Transparency
+    _saved_transparency[_key(view_object)] = view_object.Transparency
     view_object.Transparency = max(view_object.Transparency, _SEE_THROUGH)
-    return len(rows)
+    return count
 
 
 def clear_highlight(view_object):
@@ -100,7 +92,7 @@ def clear_highlight(view_object):
     for index in reversed(range(root.getNumChildren())):
         if root.getChild(index).getName() == _OVERLAY_NAME:
             root.removeChild(index)
-    saved = _saved_transparency.pop(id(view_object.Object), None)
+    saved = _saved_transparency.pop(_key(view_object), None)
     if saved is not None:
         view_object.Transparency = saved
 
@@ -110,6 +102,25 @@ _SEE_THROUGH = 75  # percent, while the worst tets are shown inside the mesh
 _saved_transparency = {}
 _TET_FACES = ((0, 1, 2), (0, 3, 1), (1, 3, 2), (0, 2, 3))
 _TET_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
+
+
+def _key(view_object):
+    obj = view_object.Object
+    return obj.Document.Name, obj.Name
+
+
+def _material(color, glow=0.0):
+    from pivy import coin
+
+    material = coin.SoMaterial()
+    material.diffuseColor = color
+    material.emissiveColor = tuple(glow * c for c in color)
+    return material
+
+
+def _indexed(shape, indices):
+    shape.coordIndex.setValues(0, len(indices), indices)
+    return shape
 
 
 def _tet_indices(count, cells):

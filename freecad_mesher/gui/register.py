@@ -1,10 +1,14 @@
-"""Importing this module registers our commands and applies the preferences.
+"""Importing this module registers our commands, applies the preferences and gives our view
+provider to mesh objects of documents saved without a GUI.
 
 FreeCAD 0.20 imports it by name when the FEM workbench builds the toolbar InitGui.py added to it
 (a custom toolbar names, for each command, the module that defines it); FreeCAD 1.0's workbench
 manipulator and our own workbench's Initialize() import it too.
 """
+import FreeCAD
+
 from ..app import preferences
+from . import view_provider
 from .commands import COMMANDS, register_commands
 
 
@@ -19,10 +23,14 @@ class _ExecutablePreferenceObserver:
 def _install():
     register_commands()
     preferences.apply_executable_preference()
-    observer = _ExecutablePreferenceObserver()
-    preferences.parameters().Attach(observer)
-    return observer
+    preference_observer = _ExecutablePreferenceObserver()
+    preferences.parameters().Attach(preference_observer)
+    document_observer = view_provider.DocumentObserver()
+    FreeCAD.addDocumentObserver(document_observer)
+    for document in FreeCAD.listDocuments().values():  # opened before this import
+        view_provider.adopt_view_providers(document)
+    return preference_observer, document_observer
 
 
-_observer = _install()  # keep a reference for as long as FreeCAD runs
+_observers = _install()  # keep references for as long as FreeCAD runs
 __all__ = ["COMMANDS"]

@@ -6,6 +6,8 @@ the elapsed time and the log, and stores the mesh in the main thread when it is 
 Cancel while meshing) kills the mesher at once and leaves the previous mesh and parameters as they
 were. The object re-meshes on Apply only, never on recompute or OK, like FreeCAD's own meshes.
 """
+import json
+
 import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
@@ -13,6 +15,7 @@ from PySide import QtCore, QtGui
 from ..app import api, preferences
 from ..core.errors import InvalidParameterError, MeshingCancelledError, MeshingError
 from ..core.parameters import MeshParameters
+from ..core.quality import QualityReport
 from . import mesh_quality
 from .histogram import histogram_pixmap
 from .meshing_job import MeshingJob
@@ -81,7 +84,10 @@ class MeshTaskPanel:
             self.obj.Document.openTransaction(f"Edit {self.obj.Label}")
             self.emit_properties(changed)
             self.obj.Document.commitTransaction()
-        if changed and self.obj.FemMesh.VolumeCount:
+        if not self.obj.FemMesh.VolumeCount:
+            FreeCAD.Console.PrintWarning(
+                f"{self.obj.Label} has no mesh yet: double-click it and press Apply\n")
+        elif changed:
             FreeCAD.Console.PrintWarning(
                 f"{self.obj.Label}: parameters changed but not meshed (the object re-meshes on "
                 f"Apply only); run freecad_mesher.remesh(App.ActiveDocument.{self.obj.Name})\n")
@@ -149,8 +155,9 @@ class MeshTaskPanel:
     def emit_properties(self, changed):
         """Set the properties through doCommand lines, as a macro would."""
         target = f"App.ActiveDocument.{self.obj.Name}"
+        kinds = {prop: kind for prop, _, kind in _FIELDS}
         for prop, value in changed.items():
-            FreeCADGui.doCommand(f"{target}.{prop} = {_literal(prop, value)}")
+            FreeCADGui.doCommand(f"{target}.{prop} = {_literal(kinds[prop], value)}")
 
     def property_values(self):
         return {prop: _plain(getattr(self.obj, prop)) for prop, _, _ in _FIELDS}
@@ -251,7 +258,7 @@ class MeshTaskPanel:
             bar.setValue(min(done, total))
         else:
             bar.setRange(0, 0)  # busy indicator: the phase does not know its length
-        bar.setFormat(f"{phase} %p%")
+        bar.setFormat(f"{phase} %p% ({done}/{total})" if total > 1 else phase)
         self.set_status(f"{phase}: {text}" if text else phase)
         last = self._last_logged.get(phase)
         if last is None or seconds - last >= _LOG_INTERVAL_S or (total and done >= total):
@@ -283,18 +290,22 @@ class MeshTaskPanel:
 
     # -- result ----------------------------------------------------------------------------
     def show_result(self):
+        """Summary and histogram of the object's mesh, from the statistics store_mesh saved (the
+        per-tet measures are computed only when asked to highlight)."""
         femmesh = self.obj.FemMesh
-        self.quality = mesh_quality.tet_quality(femmesh) if femmesh.VolumeCount else None
-        has_mesh = self.quality is not None
-        self.form.quality_button.setEnabled(has_mesh)
-        self.form.highlight_button.setEnabled(has_mesh)
+        self.quality = None
         if self.form.highlight_button.isChecked():
             self.form.highlight_button.setChecked(False)
-        if not has_mesh:
+        report = _saved_report(self.obj) if femmesh.VolumeCount else None
+        self.form.quality_button.setEnabled(report is not None)
+        worst = report.tets_under_15 if report is not None else 0
+        self.form.highlight_button.setEnabled(worst > 0)
+        self.form.highlight_button.setText(f"Highlight {worst} tets under 15°" if worst
+                                           else "No tets under 15°")
+        if report is None:
             self.form.summary_label.setText("No mesh yet: set the parameters and press Apply.")
             self.form.histogram_label.clear()
             return
-        report = self.quality.report
         self.form.summary_label.setText(
             f"{femmesh.NodeCount} nodes, {femmesh.VolumeCount} tetrahedra ({self.obj.ElementOrder} "
             f"order). Dihedral angles {report.min_dihedral:.1f}° to {report.max_dihedral:.1f}°; "
@@ -306,9 +317,13 @@ class MeshTaskPanel:
 
     def toggle_highlight(self, on):
         view_object = self.obj.ViewObject
-        if view_object is None or self.quality is None:
+        if view_object is None:
             return
         if on:
+            if self.quality is None:
+                self.quality = mesh_quality.tet_quality(self.obj.FemMesh)
+            if self.quality is None:
+                return
             count = mesh_quality.highlight_worst(view_object, self.quality)
             self.log(f"{count} tetrahedra under 15° shown in red inside the see-through mesh.")
         else:
@@ -319,6 +334,14 @@ class MeshTaskPanel:
         show_quality_report(self.obj)
 
 
+def _saved_report(mesh_obj):
+    """The QualityReport store_mesh saved in MeshStatistics; None if absent or unreadable."""
+    try:
+        return QualityReport(**json.loads(mesh_obj.MeshStatistics)["quality"])
+    except (ValueError, KeyError, TypeError):
+        return None
+
+
 def _plain(value):
     """Property value as the widgets give it: lengths in mm, the rest as is."""
     if isinstance(value, FreeCAD.Units.Quantity):
@@ -326,11 +349,9 @@ def _plain(value):
     return value
 
 
-def _literal(prop, value):
+def _literal(kind, value):
     """Python source of a property value for a doCommand line (lengths with their unit)."""
-    if isinstance(value, float) and prop in ("MaxSize", "MinSize", "FacetDistance"):
-        return repr(f"{value:.12g} mm")
-    return repr(value)
+    return repr(f"{value:.12g} mm") if kind == "length" else repr(value)
 
 
 def _escape(text):

@@ -2,7 +2,7 @@
 Edit in the context menu) opens the task panel, as FreeCAD's own mesh objects do."""
 import FreeCAD
 import FreeCADGui
-from PySide import QtGui
+from PySide import QtCore, QtGui
 
 from ..app import mesh_object
 from . import mesh_quality
@@ -98,6 +98,32 @@ def _hide(part):
 def _show_report(obj):
     from .quality_dialog import show_quality_report
     show_quality_report(obj)
+
+
+def adopt_view_providers(document):
+    """Give our view provider to the mesh objects of a document saved without one (made in
+    FreeCADCmd, where there is no GUI): icon, double-click and panel then work as for the rest."""
+    for obj in document.Objects:
+        view_object = getattr(obj, "ViewObject", None)
+        if (mesh_object.is_interleaved_mesh(obj) and view_object is not None
+                and not isinstance(getattr(view_object, "Proxy", None), ViewProviderInterleavedMesh)):
+            ViewProviderInterleavedMesh(view_object)
+
+
+class DocumentObserver:
+    """FreeCAD.addDocumentObserver target: adopts mesh objects of every document opened."""
+
+    def slotFinishRestoreDocument(self, document):
+        # The GUI restores the view providers' state (GuiDocument.xml) after this signal, which
+        # would overwrite an adoption made now: adopt once the event loop runs again.
+        name = document.Name
+        QtCore.QTimer.singleShot(0, lambda: _adopt_by_name(name))
+
+
+def _adopt_by_name(document_name):
+    document = FreeCAD.listDocuments().get(document_name)
+    if document is not None:
+        adopt_view_providers(document)
 
 
 mesh_object.register_view_provider(ViewProviderInterleavedMesh)

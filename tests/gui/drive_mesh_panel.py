@@ -82,13 +82,20 @@ def main(driver):
 
     driver.step("highlight in the panel")
     highlight = panel.findChild(QtGui.QPushButton, "highlight_button")
-    highlight.click()
-    driver.spin(0.3)
-    driver.check("panel highlight adds the overlay", overlay_count(mesh) == 1, overlay_count(mesh))
+    under_15 = statistics["quality"]["tets_under_15"]
+    driver.check("panel highlight button says how many", highlight.isEnabled() == (under_15 > 0)
+                 and (str(under_15) in highlight.text() if under_15 else "No tets" in highlight.text()),
+                 [under_15, highlight.text()])
+    if under_15:
+        highlight.click()
+        driver.spin(0.3)
+    driver.check("panel highlight adds the overlay", overlay_count(mesh) == (1 if under_15 else 0),
+                 overlay_count(mesh))
     FreeCADGui.SendMsgToActiveView("ViewFit")
     driver.grab_screen(window, "mesh_panel_window.png")
     driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel.png")
-    highlight.click()
+    if under_15:
+        highlight.click()
     driver.check("panel highlight off removes it", overlay_count(mesh) == 0, overlay_count(mesh))
     check_failure_keeps_mesh(driver, window, panel, mesh, counts)
 
@@ -108,6 +115,7 @@ def main(driver):
     check_preferences(driver, window, document, box)
     check_fem_workbench(driver, window)
     check_save_and_reopen(driver, document, mesh, counts)
+    check_document_made_in_freecadcmd(driver, window)
 
 
 def check_failure_keeps_mesh(driver, window, panel, mesh, counts):
@@ -291,6 +299,29 @@ def check_save_and_reopen(driver, document, mesh, counts):
     driver.spin(0.3)
     driver.check("clear mesh empties the object", again.FemMesh.NodeCount == 0 and again.MeshStatistics == "")
     FreeCAD.closeDocument(reopened.Name)
+
+
+def check_document_made_in_freecadcmd(driver, window):
+    driver.step("a document meshed in FreeCADCmd")
+    path = os.environ.get("FCM_GUI_CMD_DOC")
+    if not path:
+        return
+    document = FreeCAD.openDocument(path)
+    driver.spin(0.3)
+    meshes = [o for o in document.Objects
+              if getattr(getattr(o, "Proxy", None), "Type", "") == "FemMesher::InterleavedMesh"]
+    driver.check("FreeCADCmd document: mesh restored", len(meshes) == 1 and meshes[0].FemMesh.VolumeCount > 0)
+    proxy = type(getattr(meshes[0].ViewObject, "Proxy", None)).__name__ if meshes else None
+    driver.check("FreeCADCmd document: our view provider adopted it", proxy == "ViewProviderInterleavedMesh", proxy)
+    driver.check("FreeCADCmd document: double-click opens the panel",
+                 meshes and double_click_tree_item(window, meshes[0].Label)
+                 and driver.wait_until(lambda: find_widget(window, object_name=PANEL) is not None, 10,
+                                       "the panel") >= 0)
+    task_button(window, Buttons.Cancel).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+    driver.check("FreeCADCmd document: Cancel keeps a mesh it did not create",
+                 document.getObject(meshes[0].Name) is not None)
+    FreeCAD.closeDocument(document.Name)
 
 
 # -- helpers ------------------------------------------------------------------------------
