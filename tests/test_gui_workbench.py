@@ -118,6 +118,7 @@ def test_stop_and_cancel_return_within_a_second_and_keep_the_old_mesh(gui_run):
     for how in ("Stop", "Cancel"):
         assert_checks(gui_run, f"{how}: tree double-click found the mesh", f"{how}: still meshing after 1 s",
                       f"{how}: control back within a second", f"{how}: mesher process ended within a second",
+                      f"{how}: the GUI stays responsive while meshing", f"{how}: the elapsed time runs",
                       f"{how}: previous mesh kept", f"{how}: previous MaxSize kept",
                       f"{how}: mesh object still there")
         assert gui_run[f"{how.lower()}_returned_s"] < 1.0
@@ -148,7 +149,7 @@ def test_our_toolbar_is_in_the_fem_workbench(gui_run):
 
 def test_save_reopen_and_clear(gui_run):
     assert_checks(gui_run, "reopened: mesh counts", "reopened: parameters", "reopened: our view provider",
-                  "clear mesh empties the object")
+                  "context menu: edit and quality report", "clear mesh empties the object")
 
 
 def test_a_document_meshed_in_freecadcmd_gets_our_view_provider(gui_run):

@@ -149,7 +149,12 @@ def check_stop_and_cancel(driver, window, document, mesh, counts):
         type_quantity(panel, "max_size", long_size)
         task_button(window, Buttons.Apply).click()
         driver.wait_until(lambda: child_processes("fcm-tet"), 30, "the mesher process to start")
-        driver.spin(1.0)  # it is meshing now, well into the refinement
+        elapsed_before = panel.findChild(QtGui.QLabel, "elapsed_label").text()
+        stall = driver.longest_stall(1.0)  # it is meshing now, well into the refinement
+        driver.result[f"{how.lower()}_longest_stall_s"] = round(stall, 3)
+        driver.check(f"{how}: the GUI stays responsive while meshing", stall < 0.25, stall)
+        driver.check(f"{how}: the elapsed time runs", panel.findChild(QtGui.QLabel, "elapsed_label").text()
+                     != elapsed_before, elapsed_before)
         driver.check(f"{how}: still meshing after 1 s", status(panel).startswith(("Meshing", "refine"))
                      or bool(child_processes("fcm-tet")), status(panel))
         started = time.monotonic()
@@ -290,6 +295,11 @@ def check_save_and_reopen(driver, document, mesh, counts):
                  and again.ElementOrder == "2nd" and again.Shape is not None)
     driver.check("reopened: our view provider", type(again.ViewObject.Proxy).__name__
                  == "ViewProviderInterleavedMesh", type(again.ViewObject.Proxy).__name__)
+    menu = QtGui.QMenu()
+    again.ViewObject.Proxy.setupContextMenu(again.ViewObject, menu)
+    entries = [action.text() for action in menu.actions()]
+    driver.check("context menu: edit and quality report",
+                 entries == ["Edit mesh parameters", "Mesh quality report"], entries)
 
     driver.step("clear mesh")
     FreeCADGui.activateWorkbench("FemMesherWorkbench")

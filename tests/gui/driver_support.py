@@ -66,6 +66,19 @@ class Driver:
             time.sleep(0.005)
 
     @staticmethod
+    def longest_stall(seconds):
+        """Spin the event loop for `seconds`; returns the longest time one round took (how long
+        the GUI could not react)."""
+        end = time.monotonic() + seconds
+        last, longest = time.monotonic(), 0.0
+        while last < end:
+            QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 20)
+            time.sleep(0.005)
+            now = time.monotonic()
+            longest, last = max(longest, now - last), now
+        return longest
+
+    @staticmethod
     def wait_until(predicate, timeout_s, what=""):
         """Spin the event loop until predicate() is true; returns the seconds it took."""
         started = time.monotonic()
