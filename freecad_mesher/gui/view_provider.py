@@ -111,11 +111,14 @@ def adopt_view_providers(document):
 
 
 class DocumentObserver:
-    """FreeCAD.addDocumentObserver target: adopts mesh objects of every document opened."""
+    """FreeCAD.addDocumentObserver target: adopts mesh objects of every document opened.
 
-    def slotFinishRestoreDocument(self, document):
-        # The GUI restores the view providers' state (GuiDocument.xml) after this signal, which
-        # would overwrite an adoption made now: adopt once the event loop runs again.
+    0.20 signals only the document's creation, before its objects are read; the GUI restores the
+    view providers' state (GuiDocument.xml) after the App side in both versions. So adoption
+    waits until the event loop runs again, when opening is over.
+    """
+
+    def slotCreatedDocument(self, document):
         name = document.Name
         QtCore.QTimer.singleShot(0, lambda: _adopt_by_name(name))
 
