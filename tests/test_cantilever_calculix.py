@@ -21,7 +21,7 @@ EULER_BERNOULLI_MM = 9e6 * 8000 ** 3 / (3 * 210000 * 1000 ** 4 / 12)
 def cantilever_result(tmp_path_factory):
     doc = ccx_cantilever_faceload.setup()
     shipped = [m for m in doc.Analysis.Group if m.isDerivedFrom("Fem::FemMeshObject")]
-    mesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=500.0, element_order="2nd",
+    mesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=900.0, element_order="2nd",
                                     analysis=doc.Analysis)
     assert shipped and shipped[0] not in doc.Analysis.Group
     result = run_static_analysis(doc.Analysis, str(tmp_path_factory.mktemp("cantilever")))

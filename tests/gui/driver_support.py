@@ -118,11 +118,14 @@ def find_widget(root, class_name=None, object_name=None, visible=True):
     """The first descendant of `root` with that Qt class name (e.g. Gui::TaskView::TaskView)
     and/or object name."""
     for widget in root.findChildren(QtGui.QWidget):
-        if class_name and widget.metaObject().className() != class_name:
-            continue
-        if object_name and widget.objectName() != object_name:
-            continue
-        if visible and not widget.isVisible():
+        try:
+            if class_name and widget.metaObject().className() != class_name:
+                continue
+            if object_name and widget.objectName() != object_name:
+                continue
+            if visible and not widget.isVisible():
+                continue
+        except RuntimeError:  # deleted by Qt while we looked (a closing panel, a menu)
             continue
         return widget
     return None
