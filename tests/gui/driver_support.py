@@ -134,9 +134,12 @@ def find_widget(root, class_name=None, object_name=None, visible=True):
 def task_button(main_window, which):
     """A standard button (QDialogButtonBox.Apply, Ok, Cancel) of the open task dialog."""
     for box in main_window.findChildren(QtGui.QDialogButtonBox):
-        button = box.button(which)
-        if button is not None and button.isVisible():
-            return button
+        try:
+            button = box.button(which)
+            if button is not None and button.isVisible():
+                return button
+        except RuntimeError:  # deleted by Qt while we looked
+            continue
     return None
 
 
