@@ -1,4 +1,4 @@
-"""The workbench in the real FreeCAD GUI (`freecad` under Xvfb), driven by tests/gui/drive_mesh_panel.py:
+"""The workbench in the real FreeCAD GUI (`freecad` on an Xvfb display), driven by tests/gui/drive_mesh_panel.py:
 command, task panel (size typed, Apply, wait, OK), Stop and Cancel during a long mesh, a failing
 run, the quality report and its highlight, preferences, the FEM workbench toolbar, save and
 reopen, Clear mesh.
@@ -9,8 +9,10 @@ driver's JSON result. Screenshots go to a temporary folder, or to $FREECAD_MESHE
 README's pictures).
 """
 import ast
+import contextlib
 import json
 import os
+import select
 import shutil
 import signal
 import subprocess
@@ -39,7 +41,7 @@ doc.saveAs({path!r})
 
 @pytest.fixture(scope="module")
 def gui_run(tmp_path_factory):
-    missing = [tool for tool in ("xvfb-run", "Xvfb", "freecad") if shutil.which(tool) is None]
+    missing = [tool for tool in ("Xvfb", "freecad", "freecadcmd") if shutil.which(tool) is None]
     if missing:
         pytest.skip(f"no display server can start here: {', '.join(missing)} not installed "
                     f"(apt-get install xvfb freecad)")
@@ -55,28 +57,47 @@ def gui_run(tmp_path_factory):
     script = folder / "make_document.py"
     script.write_text(_FREECADCMD_DOCUMENT.format(path=str(made_in_freecadcmd)))
     subprocess.run(["freecadcmd", str(script)], cwd=folder, env=home, capture_output=True, timeout=120)
-    env = {**home,
-           "QTWEBENGINE_DISABLE_SANDBOX": "1",  # the Start page's web view refuses root otherwise
-           "FCM_GUI_DRIVER": str(DRIVER), "FCM_GUI_RESULT": str(result_path),
-           "FCM_GUI_SCREENSHOTS": os.path.abspath(shots),
-           "FCM_GUI_SAVE": str(folder / "saved.FCStd"),
-           "FCM_GUI_CMD_DOC": str(made_in_freecadcmd)}
-    process = subprocess.Popen(["xvfb-run", "-a", "-s", SCREEN, "freecad", str(DRIVER)],
-                               cwd=folder, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               text=True, start_new_session=True)
-    try:
-        output, _ = process.communicate(timeout=TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        os.killpg(process.pid, signal.SIGKILL)  # xvfb-run, Xvfb and FreeCAD
-        output, _ = process.communicate()
-        pytest.fail(f"FreeCAD's GUI did not finish within {TIMEOUT_S} s:\n{output[-3000:]}")
-    if "Xvfb failed to start" in output or "cannot open display" in output.lower():
-        pytest.skip(f"no display server can start here: {output[-500:]}")
+    with _virtual_display() as display:
+        env = {**home, "DISPLAY": display,
+               "QTWEBENGINE_DISABLE_SANDBOX": "1",  # the Start page's web view refuses root otherwise
+               "FCM_GUI_DRIVER": str(DRIVER), "FCM_GUI_RESULT": str(result_path),
+               "FCM_GUI_SCREENSHOTS": os.path.abspath(shots),
+               "FCM_GUI_SAVE": str(folder / "saved.FCStd"),
+               "FCM_GUI_CMD_DOC": str(made_in_freecadcmd)}
+        process = subprocess.Popen(["freecad", str(DRIVER)], cwd=folder, env=env, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, text=True, start_new_session=True)
+        try:
+            output, _ = process.communicate(timeout=TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)  # FreeCAD and the mesher it may have started
+            output, _ = process.communicate()
+            pytest.fail(f"FreeCAD's GUI did not finish within {TIMEOUT_S} s:\n{output[-3000:]}")
     assert result_path.exists(), f"the driver wrote no result (exit {process.returncode}):\n{output[-3000:]}"
     result = json.loads(result_path.read_text())
     result["exit_code"] = process.returncode
     result["output"] = output
     return result
+
+
+@contextlib.contextmanager
+def _virtual_display():
+    """An Xvfb server on a free display number (what `xvfb-run -a` does, without its xauth need)."""
+    read_end, write_end = os.pipe()
+    server = subprocess.Popen(["Xvfb", "-displayfd", str(write_end), "-nolisten", "tcp", *SCREEN.split()],
+                              pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write_end)
+    try:
+        ready, _, _ = select.select([read_end], [], [], 20)
+        number = os.read(read_end, 64).decode().strip() if ready else ""
+        if not number:
+            server.kill()
+            pytest.skip(f"no display server can start here: Xvfb said {server.communicate()[1][-500:]!r}")
+        yield f":{number}"
+    finally:
+        os.close(read_end)
+        if server.poll() is None:
+            server.terminate()
+            server.wait(timeout=10)
 
 
 def assert_checks(result, *names):
