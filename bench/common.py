@@ -5,9 +5,6 @@ import sys
 BENCH = os.path.dirname(os.path.abspath(__file__))
 REPOSITORY = os.path.dirname(BENCH)
 BUILD = os.path.join(BENCH, "build")
-# run.py copies our mesher (Python package + fcm-tet) here at the start of a run, so that a
-# rebuild of native/ or an edit of freecad_mesher/ during the run cannot mix two versions.
-SNAPSHOT = os.path.join(BUILD, "snapshot")
 CGAL_DRIVER = os.path.join(BUILD, "cgal_mesh3", "cgal-mesh3")
 FREECAD_LIB = os.environ.get("FREECAD_LIB", "/usr/lib/freecad-python3/lib")
 FREECAD_SHARE = os.environ.get("FREECAD_SHARE", "/usr/share/freecad")
@@ -25,15 +22,14 @@ def add_freecad_to_path():
             sys.path.append(folder)
 
 
-def add_ours_to_path(use_snapshot=True):
-    """Our freecad_mesher package: the run's snapshot if there is one, else the work tree."""
-    folder = SNAPSHOT if use_snapshot and os.path.isdir(os.path.join(SNAPSHOT, "freecad_mesher")) \
-        else REPOSITORY
+def add_ours_to_path():
+    """Our freecad_mesher package: the run's snapshot (BENCH_OURS_ROOT, set by run.py) or the
+    work tree."""
+    folder = os.environ.get("BENCH_OURS_ROOT", REPOSITORY)
     if folder not in sys.path:
         sys.path.insert(0, folder)
     return folder
 
 
 def ours_executable():
-    snap = os.path.join(SNAPSHOT, "fcm-tet")
-    return snap if os.path.isfile(snap) else os.path.join(REPOSITORY, "native", "build", "fcm-tet")
+    return os.environ.get("BENCH_OURS_EXE", os.path.join(REPOSITORY, "native", "build", "fcm-tet"))

@@ -12,6 +12,7 @@ import argparse
 import datetime
 import hashlib
 import json
+import math
 import os
 import platform
 import shlex
@@ -36,6 +37,7 @@ TARGETS = {"small": 10_000, "large": 200_000}
 SIZES_FILE = os.path.join(common.BENCH, "sizes.json")
 WORK = os.path.join(common.BENCH, "work")
 GEOMETRY = os.path.join(WORK, "geometry")
+RUNS = os.path.join(WORK, "runs")  # main() makes it per results folder
 # Tets per (volume / max_size^3) of our mesher, measured on the long box; only a first guess.
 OURS_TETS_PER_VOLUME = 35.6
 
@@ -134,7 +136,7 @@ def measure(nodes, tets, part_volume):
 
 def run_job(mesher, part, size_label, h, timeout):
     tag = f"{part['name']}-{size_label}-{mesher}"
-    folder = os.path.join(WORK, "runs", tag)
+    folder = os.path.join(RUNS, tag)
     shutil.rmtree(folder, ignore_errors=True)
     os.makedirs(folder)
     prefix = os.path.join(folder, "job")
@@ -177,20 +179,21 @@ def run_job(mesher, part, size_label, h, timeout):
 
 # ---------------------------------------------------------------- setup of a run
 
-def snapshot_ours():
-    """Freeze our mesher for the run: fcm-tet and the freecad_mesher package copied to
-    bench/build/snapshot/ (another engineer may rebuild native/ meanwhile)."""
+def snapshot_ours(folder):
+    """Freeze our mesher for the run: fcm-tet and the freecad_mesher package copied to `folder`
+    (another engineer may rebuild native/ meanwhile); the jobs find it through the environment."""
     executable = os.path.join(common.REPOSITORY, "native", "build", "fcm-tet")
     if not os.path.isfile(executable):
         raise SystemExit(f"{executable} is missing: build native/ first "
                          f"(cmake -S native -B native/build -DCMAKE_BUILD_TYPE=Release && cmake --build native/build)")
-    shutil.rmtree(common.SNAPSHOT, ignore_errors=True)
-    os.makedirs(common.SNAPSHOT)
-    shutil.copy2(executable, os.path.join(common.SNAPSHOT, "fcm-tet"))
-    shutil.copytree(os.path.join(common.REPOSITORY, "freecad_mesher"),
-                    os.path.join(common.SNAPSHOT, "freecad_mesher"),
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    shutil.copy2(executable, os.path.join(folder, "fcm-tet"))
+    shutil.copytree(os.path.join(common.REPOSITORY, "freecad_mesher"), os.path.join(folder, "freecad_mesher"),
                     ignore=shutil.ignore_patterns("__pycache__", "gui"))
-    with open(os.path.join(common.SNAPSHOT, "fcm-tet"), "rb") as stream:
+    os.environ["BENCH_OURS_ROOT"] = folder
+    os.environ["BENCH_OURS_EXE"] = os.path.join(folder, "fcm-tet")
+    with open(os.path.join(folder, "fcm-tet"), "rb") as stream:
         digest = hashlib.sha256(stream.read()).hexdigest()[:16]
     return {"fcm_tet_sha256_16": digest,
             "fcm_tet_mtime": datetime.datetime.fromtimestamp(os.path.getmtime(executable)).isoformat(timespec="seconds")}
@@ -253,11 +256,14 @@ def calibrate(parts, timeout):
         for label in ("small", "large"):
             target = TARGETS[label]
             best = None
-            for _ in range(4):
+            first_try = h
+            for _ in range(5):
                 record = run_job("ours", part, f"calibrate-{label}", h, timeout)
                 if not record["status"].startswith("ok"):
                     print(f"  {name} {label} h={h:.4g}: {record['status']}", flush=True)
-                    break
+                    # Our mesher failed at this size: try between it and the best size so far.
+                    h = math.sqrt(h * best[0]) if best else h * 0.93
+                    continue
                 tets = record["quality"]["tets"]
                 print(f"  {name} {label} h={h:.4g}: {tets} tets", flush=True)
                 if best is None or abs(np.log(tets / target)) < abs(np.log(best[1] / target)):
@@ -266,9 +272,14 @@ def calibrate(parts, timeout):
                     break
                 h = h * (tets / target) ** (1.0 / 3.0)
             if best is None:
-                break
+                # Never succeeded: keep the size the volume scaling predicts; the run records the failure.
+                best = (first_try, None)
+                entry[f"{label}_note"] = "our mesher failed at every size tried during calibration"
             entry[label] = float(f"{best[0]:.4g}")
             entry[f"{label}_tets_at_calibration"] = best[1]
+            if best[1] is None:
+                h = best[0] * (TARGETS[label] / TARGETS["large"]) ** (1.0 / 3.0)
+                continue
             h = best[0] * (best[1] / TARGETS["large"]) ** (1.0 / 3.0)
         sizes[name] = entry
         with open(SIZES_FILE, "w") as out:
@@ -300,12 +311,15 @@ def main():
     if unknown:
         raise SystemExit(f"unknown mesher or size: {unknown}")
     out = args.out or os.path.join(common.BENCH, "results-quick" if args.quick else "results")
+    if args.calibrate:
+        out = os.path.join(common.BUILD, "calibration")
 
+    global RUNS
+    RUNS = os.path.join(WORK, "runs-" + os.path.basename(os.path.abspath(out)))
     started = time.time()
-    snapshot = {} if args.no_snapshot else snapshot_ours()
-    common.add_ours_to_path(not args.no_snapshot)
-    if args.no_snapshot:
-        shutil.rmtree(common.SNAPSHOT, ignore_errors=True)
+    snapshot = {} if args.no_snapshot else snapshot_ours(
+        os.path.join(common.BUILD, "snapshot-" + os.path.basename(os.path.abspath(out))))
+    common.add_ours_to_path()
     parts = prepare_geometry(names)
     if args.calibrate:
         calibrate(parts, args.timeout_large)
@@ -373,8 +387,8 @@ def _predicted_timeout(records, part, mesher, label, part_sizes, timeout):
         return f"timeout: not run, the small job already timed out ({small['status']})"
     if not small["status"].startswith("ok"):
         return None
-    ratio = (part_sizes.get("large_tets_at_calibration", TARGETS["large"])
-             / part_sizes.get("small_tets_at_calibration", TARGETS["small"]))
+    ratio = ((part_sizes.get("large_tets_at_calibration") or TARGETS["large"])
+             / (part_sizes.get("small_tets_at_calibration") or TARGETS["small"]))
     predicted = small["wall_s"] * ratio
     if predicted > timeout:
         return (f"timeout: not run, predicted {predicted:.0f} s > {timeout:g} s "
