@@ -25,6 +25,10 @@ add_library(fcm_mesher STATIC
   src/volume_extraction.cpp
   src/quality.cpp
   src/second_order_check.cpp
+  src/vertex_relocation.cpp
+  src/nodt.cpp
+  src/locking.cpp
+  src/sliver_perturbation.cpp
   src/mesh_generation.cpp
 )
 target_include_directories(fcm_mesher PUBLIC include PRIVATE src)

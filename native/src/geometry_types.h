@@ -50,6 +50,9 @@ struct VertexInfo {
   int feature = 0;
   // Index of the protecting ball (corners and crease samples), -1 otherwise.
   int ball = -1;
+  // Locking (paper 2.7): not optimised while all its incident cells are excellent. Every vertex
+  // of a cell created by an insertion, removal or move is unlocked again.
+  bool locked = false;
   // Insertion order: the only order used for output, so results never depend on pointers.
   std::uint64_t id = 0;
 };

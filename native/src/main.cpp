@@ -19,6 +19,8 @@ enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLi
 const char* kUsage =
     "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--facet-distance E]\n"
     "               [--facet-radius-edge R] [--radius-edge-ratio R] [--seed N] [--max-vertices N]\n"
+    "               [--mode refine|refine-then-optimize|interleaved] [--nodt-iterations N]\n"
+    "               [--sliver-bound DEG] [--perturbation-tries N] [--lock-interval MIN,MAX]\n"
     "       fcm-tet --validate INPUT.mesh\n"
     "       fcm-tet --version\n";
 
@@ -79,6 +81,28 @@ CommandLine parse(int argc, char** argv) {
       cl.parameters.seed = static_cast<unsigned>(parse_integer(arg, value()));
     } else if (arg == "--max-vertices") {
       cl.parameters.max_vertices = parse_integer(arg, value());
+    } else if (arg == "--mode") {
+      std::string mode = value();
+      if (mode == "refine")
+        cl.parameters.mode = fcm::MeshMode::refine;
+      else if (mode == "refine-then-optimize")
+        cl.parameters.mode = fcm::MeshMode::refine_then_optimize;
+      else if (mode == "interleaved")
+        cl.parameters.mode = fcm::MeshMode::interleaved;
+      else
+        parameter_error("--mode expects refine, refine-then-optimize or interleaved, got '" + mode + "'");
+    } else if (arg == "--nodt-iterations") {
+      cl.parameters.nodt_iterations = static_cast<int>(parse_integer(arg, value()));
+    } else if (arg == "--perturbation-tries") {
+      cl.parameters.perturbation_tries = static_cast<int>(parse_integer(arg, value()));
+    } else if (arg == "--sliver-bound") {
+      cl.parameters.sliver_bound = parse_number(arg, value());
+    } else if (arg == "--lock-interval") {
+      std::string text = value();
+      std::size_t comma = text.find(',');
+      if (comma == std::string::npos) parameter_error("--lock-interval expects MIN,MAX in degrees, got '" + text + "'");
+      cl.parameters.lock_min_dihedral = parse_number(arg, text.substr(0, comma).c_str());
+      cl.parameters.lock_max_dihedral = parse_number(arg, text.substr(comma + 1).c_str());
     } else if (arg == "--help" || arg == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(kSuccess);
@@ -103,8 +127,8 @@ void print_progress(const std::string& phase, long done, long total, const std::
   std::fflush(stdout);
 }
 
-void print_stats(const fcm::Statistics& stats, const char* status) {
-  std::printf("STATS {\"status\": \"%s\"", status);
+void print_stats(const fcm::Statistics& stats, const char* status, const char* mode) {
+  std::printf("STATS {\"status\": \"%s\", \"mode\": \"%s\"", status, mode);
   for (const auto& [name, value] : stats.entries()) {
     if (value == std::floor(value) && std::abs(value) < 1e15)
       std::printf(", \"%s\": %.0f", name.c_str(), value);
@@ -141,7 +165,7 @@ int run(int argc, char** argv) {
   print_progress("write", 0, 1, cl.files[1]);
   fcm::write_medit(cl.files[1], result.volume);
   bool limit = result.status == fcm::MeshStatus::limit_reached;
-  print_stats(result.statistics, limit ? "limit" : "success");
+  print_stats(result.statistics, limit ? "limit" : "success", fcm::mode_name(cl.parameters.mode));
   if (limit)
     return report_error("limit", "--max-vertices " + std::to_string(cl.parameters.max_vertices) +
                                      " reached; the partial mesh was written", kLimit);

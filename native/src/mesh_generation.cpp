@@ -7,6 +7,10 @@
 #include "criteria.h"
 #include "fcm/mesher.h"
 #include "initialization.h"
+#include "locking.h"
+#include "nodt.h"
+#include "sliver_perturbation.h"
+#include "vertex_relocation.h"
 #include "protecting_balls.h"
 #include "psc.h"
 #include "refinement.h"
@@ -25,6 +29,18 @@ void Statistics::set(const std::string& name, double value) {
   entries_.emplace_back(name, value);
 }
 
+const char* mode_name(MeshMode mode) {
+  switch (mode) {
+    case MeshMode::refine:
+      return "refine";
+    case MeshMode::refine_then_optimize:
+      return "refine-then-optimize";
+    case MeshMode::interleaved:
+      return "interleaved";
+  }
+  return "interleaved";
+}
+
 MeshParameters resolve_parameters(const MeshParameters& requested) {
   MeshParameters p = requested;
   auto require = [](bool ok, const std::string& message) {
@@ -41,6 +57,11 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
   require(std::isfinite(p.facet_radius_edge) && p.facet_radius_edge >= 1, "--facet-radius-edge must be >= 1");
   require(std::isfinite(p.radius_edge_ratio) && p.radius_edge_ratio >= 1, "--radius-edge-ratio must be >= 1");
   require(p.max_vertices >= 16, "--max-vertices must be at least 16");
+  require(std::isfinite(p.sliver_bound) && p.sliver_bound >= 0 && p.sliver_bound < 70.5,
+          "--sliver-bound must be in [0, 70.5) degrees");
+  require(std::isfinite(p.lock_min_dihedral) && std::isfinite(p.lock_max_dihedral) && p.lock_min_dihedral >= 0 &&
+              p.lock_min_dihedral <= p.lock_max_dihedral && p.lock_max_dihedral <= 180,
+          "--lock-interval must be MIN,MAX with 0 <= MIN <= MAX <= 180");
   return p;
 }
 
@@ -75,8 +96,60 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
                     parameters.radius_edge_ratio};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
   progress("refine", static_cast<long>(rd.number_of_vertices()), parameters.max_vertices, "started");
-  result.status = refinement.run();
+  VertexRelocation relocation(rd, parameters.sliver_bound);
+  Locking locking(rd.triangulation(), {parameters.lock_min_dihedral, parameters.lock_max_dihedral});
+  NodtReport nodt_total;
+  auto optimize = [&](int passes) {
+    for (int pass = 0; pass < passes; ++pass) {
+      NodtReport r = nodt_pass(rd, relocation, locking);
+      nodt_total.moved += r.moved;
+      nodt_total.rejected += r.rejected;
+      nodt_total.visited += r.visited;
+      if (r.moved == 0) break;
+    }
+  };
+  long batches = 0, inserted = 0;
+  double time_optimize = 0;
+  if (parameters.mode == MeshMode::interleaved) {
+    // Algorithm 1: while refinement inserts Steiner points, optimise.
+    constexpr int kPassesPerBatch = 1;
+    while (true) {
+      long batch = std::max<long>(64, static_cast<long>(rd.number_of_vertices()) / 2);
+      result.status = refinement.run(batch, inserted);
+      ++batches;
+      progress("refine", static_cast<long>(rd.number_of_vertices()), parameters.max_vertices,
+               "batch " + std::to_string(batches) + ": " + std::to_string(inserted) + " inserted");
+      if (inserted == 0 || result.status != MeshStatus::success) break;
+      auto t0 = Clock::now();
+      optimize(std::min(kPassesPerBatch, parameters.nodt_iterations));
+      time_optimize += std::chrono::duration<double>(Clock::now() - t0).count();
+      progress("optimize", batches, 0, "NODT after batch " + std::to_string(batches));
+    }
+  } else {
+    result.status = refinement.run(0, inserted);
+    batches = 1;
+  }
   lap("refine");
+  if (parameters.mode == MeshMode::refine_then_optimize) {
+    progress("optimize", 0, parameters.nodt_iterations, "NODT");
+    optimize(parameters.nodt_iterations);
+  }
+  PerturbationReport perturbation;
+  long slivers_before = count_slivers(rd.triangulation(), parameters.sliver_bound);
+  if (parameters.mode != MeshMode::refine && result.status == MeshStatus::success) {
+    progress("perturb", 0, slivers_before, "sliver perturbation");
+    perturbation = perturb_slivers(rd, relocation, parameters.seed, parameters.perturbation_tries);
+  }
+  lap("optimize");
+  stats.set("time_optimize", stats.entries().back().second + time_optimize);
+  stats.set("batches", static_cast<double>(batches));
+  stats.set("nodt_moves", static_cast<double>(nodt_total.moved));
+  stats.set("nodt_rejected", static_cast<double>(nodt_total.rejected));
+  stats.set("slivers_before_perturbation", static_cast<double>(slivers_before));
+  stats.set("perturbation_vertices", static_cast<double>(perturbation.vertices));
+  stats.set("perturbation_moves", static_cast<double>(perturbation.moves));
+  stats.set("perturbation_tries", static_cast<double>(perturbation.tries));
+  stats.set("slivers_after_perturbation", static_cast<double>(count_slivers(rd.triangulation(), parameters.sliver_bound)));
   refinement.add_statistics(stats);
   stats.set("protecting_balls", static_cast<double>(protection.balls().size()));
 

@@ -134,13 +134,23 @@ bool Refinement::repair_crease_edges() {
   return false;
 }
 
-MeshStatus Refinement::run() {
+void Refinement::reset_queues() {
+  facet_queue_ = {};
+  cell_queue_ = {};
+  enqueue_all();
+}
+
+MeshStatus Refinement::run(long batch, long& inserted) {
   constexpr int kMaxCreaseRepairs = 200;
+  long start = insertions_ + protection_refinements_;
+  inserted = 0;
   while (crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) {
   }
-  enqueue_all();
+  reset_queues();
   long reported = 0;
   while (true) {
+    inserted = insertions_ + protection_refinements_ - start;
+    if (batch > 0 && inserted >= batch) return MeshStatus::success;
     if (static_cast<long>(rd_.number_of_vertices()) >= max_vertices_) return MeshStatus::limit_reached;
     std::priority_queue<Task>* queue = !facet_queue_.empty() ? &facet_queue_ : !cell_queue_.empty() ? &cell_queue_ : nullptr;
     if (!queue) {

@@ -19,7 +19,11 @@ class Refinement {
   Refinement(RestrictedDelaunay& rd, CreaseProtection& protection, const Criteria& criteria, long max_vertices,
              const ProgressCallback& progress);
 
-  MeshStatus run();
+  // Refines until no element is bad, or until `batch` Steiner points were inserted (0 = no
+  // limit). `inserted` receives the number of points inserted by this call.
+  MeshStatus run(long batch, long& inserted);
+  // Forget the queues and assess every element again (after vertices moved).
+  void reset_queues();
   void add_statistics(Statistics& statistics) const;
 
  private:

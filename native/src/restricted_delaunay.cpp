@@ -61,7 +61,10 @@ void RestrictedDelaunay::remove(VertexHandle v, std::vector<CellHandle>& fresh) 
 }
 
 void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
-  for (auto it = first; it != last; ++it) compute_cell(*it);
+  for (auto it = first; it != last; ++it) {
+    compute_cell(*it);
+    for (int k = 0; k < 4; ++k) (*it)->vertex(k)->info().locked = false;
+  }
   for (auto it = first; it != last; ++it)
     for (int i = 0; i < 4; ++i)
       if (!(*it)->info().facets[i].computed) compute_facet(*it, i);

@@ -10,6 +10,10 @@
 
 namespace fcm {
 
+// Paper section 3's comparison: refinement alone, refinement then optimisation, or refinement
+// interleaved with optimisation (Algorithm 1, the default).
+enum class MeshMode { refine, refine_then_optimize, interleaved };
+
 struct MeshParameters {
   double max_size = 0;           // required, > 0
   double min_size = 0;           // 0 = max_size / 50
@@ -18,7 +22,15 @@ struct MeshParameters {
   double radius_edge_ratio = 2.0;
   unsigned seed = 0;
   long max_vertices = 5000000;
+  MeshMode mode = MeshMode::interleaved;
+  int nodt_iterations = 20;        // NODT passes: per batch 2 (interleaved), all at the end (refine-then-optimize)
+  double sliver_bound = 15;        // perturbation target: no mesh cell with a dihedral angle under this (degrees)
+  int perturbation_tries = 100;    // per vertex and round (paper 2.6)
+  double lock_min_dihedral = 45;   // excellent cells (locking, paper 2.7): all dihedral angles in [min, max]
+  double lock_max_dihedral = 95;
 };
+
+const char* mode_name(MeshMode mode);
 
 // Fills the defaults (0 = derived from max_size) and throws InputError(parameter) on bad values.
 MeshParameters resolve_parameters(const MeshParameters& requested);

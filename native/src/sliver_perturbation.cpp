@@ -1,0 +1,88 @@
+#include "sliver_perturbation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "tet_quality.h"
+
+namespace fcm {
+namespace {
+
+// Uniform in [0, 1) from the raw 32-bit output, identical on every platform.
+double uniform(std::mt19937& rng) { return rng() / 4294967296.0; }
+
+Vector random_direction(std::mt19937& rng) {
+  while (true) {
+    Vector d(2 * uniform(rng) - 1, 2 * uniform(rng) - 1, 2 * uniform(rng) - 1);
+    double n2 = d.squared_length();
+    if (n2 > 1e-4 && n2 <= 1) return d / std::sqrt(n2);
+  }
+}
+
+// Worst dihedral of v's mesh cells and the length of its shortest edge.
+std::pair<double, double> star_measures(const RegularTriangulation& tr, VertexHandle v) {
+  thread_local std::vector<CellHandle> cells;
+  cells.clear();
+  tr.incident_cells(v, std::back_inserter(cells));
+  double worst = 180, shortest2 = HUGE_VAL;
+  for (CellHandle c : cells) {
+    if (tr.is_infinite(c)) continue;
+    if (is_mesh_cell(c)) worst = std::min(worst, dihedral_range(c).first);
+    for (int k = 0; k < 4; ++k)
+      if (c->vertex(k) != v && c->vertex(k)->info().dimension != VertexDimension::far)
+        shortest2 = std::min(shortest2, CGAL::squared_distance(position(v), position(c->vertex(k))));
+  }
+  return {worst, std::sqrt(shortest2)};
+}
+
+}  // namespace
+
+long count_slivers(const RegularTriangulation& tr, double bound) {
+  long n = 0;
+  for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
+    n += is_mesh_cell(c) && dihedral_range(c).first < bound;
+  return n;
+}
+
+PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& relocation, std::uint32_t seed,
+                                   int max_tries_per_vertex, int rounds) {
+  const RegularTriangulation& tr = rd.triangulation();
+  std::mt19937 rng(seed);
+  PerturbationReport report;
+  for (int round = 0; round < rounds; ++round) {
+    ++report.rounds;
+    // Movable vertices of the slivers, in insertion order.
+    std::vector<std::pair<std::uint64_t, VertexHandle>> targets;
+    for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) {
+      if (!is_mesh_cell(c) || dihedral_range(c).first >= relocation.sliver_bound()) continue;
+      for (int k = 0; k < 4; ++k)
+        if (VertexRelocation::movable(c->vertex(k))) targets.emplace_back(c->vertex(k)->info().id, c->vertex(k));
+    }
+    std::sort(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    targets.erase(std::unique(targets.begin(), targets.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+                  targets.end());
+    if (targets.empty()) break;
+    long moves_before = report.moves;
+    for (auto [id, v] : targets) {
+      if (v->info().id != id) continue;  // moved since (its handle now names another vertex)
+      ++report.vertices;
+      for (int t = 0; t < max_tries_per_vertex; ++t) {
+        auto [worst, shortest] = star_measures(tr, v);
+        if (worst >= relocation.sliver_bound()) break;
+        // Step sizes from 2 % to 30 % of the shortest edge, growing with the tries.
+        double amplitude = shortest * (0.02 + 0.28 * (t + 1) / max_tries_per_vertex);
+        Point target = relocation.project(v, position(v) + amplitude * random_direction(rng));
+        ++report.tries;
+        auto [after, kept] = relocation.move(v, target, MoveRule::fewer_slivers);
+        v = after;
+        if (v == VertexHandle()) break;
+        report.moves += kept;
+      }
+    }
+    if (report.moves == moves_before) break;
+  }
+  return report;
+}
+
+}  // namespace fcm

@@ -1,0 +1,112 @@
+#include "vertex_relocation.h"
+
+#include <algorithm>
+#include <map>
+
+#include "criteria.h"
+#include "tet_quality.h"
+
+namespace fcm {
+
+bool VertexRelocation::movable(VertexHandle v) {
+  const VertexInfo& info = v->info();
+  return info.ball < 0 && (info.dimension == VertexDimension::patch || info.dimension == VertexDimension::interior);
+}
+
+Point VertexRelocation::project(VertexHandle v, const Point& target) const {
+  if (v->info().dimension == VertexDimension::patch) return rd_.domain().closest_point_on_patch(target, v->info().feature);
+  return target;
+}
+
+void VertexRelocation::add_old_cell(CellHandle c, RegionQuality& q) {
+  if (rd_.triangulation().is_infinite(c) || !is_mesh_cell(c)) return;
+  double lo = dihedral_range(c).first;
+  q.min_dihedral = std::min(q.min_dihedral, lo);
+  q.slivers += lo < sliver_bound_;
+}
+
+bool VertexRelocation::conforming(VertexHandle v, VertexDimension dimension, RegionQuality& after) {
+  const RegularTriangulation& tr = rd_.triangulation();
+  for (auto [c, id] : changed_) {
+    if (c->info().id != id || tr.is_infinite(c)) continue;  // destroyed again by the insertion
+    for (int i = 0; i < 4; ++i) {
+      const FacetInfo& facet = c->info().facets[i];
+      if (!facet.restricted()) continue;
+      if (facet.surface_hits != 1) return false;
+      for (int k = 1; k < 4; ++k)
+        if (!rd_.vertex_on_patch(c->vertex((i + k) % 4), facet.patch)) return false;
+    }
+    for (int k = 0; k < 4; ++k) {
+      VertexHandle u = c->vertex(k);
+      if (u != v && u->info().ball >= 0 &&
+          CGAL::squared_distance(position(v), position(u)) <= weight(u))
+        return false;  // inside a protecting ball: the crease edges would no longer be guaranteed
+    }
+    if (is_mesh_cell(c)) {
+      if (cap_facet(rd_, c) >= 0) return false;
+      double lo = dihedral_range(c).first;
+      after.min_dihedral = std::min(after.min_dihedral, lo);
+      after.slivers += lo < sliver_bound_;
+    }
+  }
+  // The restricted facets through v, each once (from its canonical side).
+  std::vector<CellHandle> incident;
+  tr.incident_cells(v, std::back_inserter(incident));
+  std::map<std::uint64_t, int> link_uses;  // link vertex id -> restricted facets through v and it
+  for (CellHandle c : incident) {
+    int iv = c->index(v);
+    for (int i = 0; i < 4; ++i) {
+      if (i == iv || !c->info().facets[i].restricted() || !rd_.is_canonical_side(c, i)) continue;
+      for (int k = 1; k < 4; ++k)
+        if (c->vertex((i + k) % 4) != v) ++link_uses[c->vertex((i + k) % 4)->info().id];
+    }
+  }
+  if (dimension == VertexDimension::interior) return link_uses.empty();
+  if (link_uses.empty()) return false;
+  for (const auto& entry : link_uses)
+    if (entry.second != 2) return false;  // not a topological disk (paper 2.4.1)
+  return true;
+}
+
+std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point& target, MoveRule rule) {
+  const Point origin = position(v);
+  const VertexInfo info = v->info();
+  if (target == origin) return {v, false};
+  RegionQuality before, after;
+  star_.clear();
+  rd_.triangulation().incident_cells(v, std::back_inserter(star_));
+  for (CellHandle c : star_) add_old_cell(c, before);
+
+  changed_.clear();
+  fresh_.clear();
+  rd_.remove(v, fresh_);
+  std::uint64_t first_new = UINT64_MAX;
+  for (CellHandle c : fresh_) changed_.emplace_back(c, c->info().id), first_new = std::min<std::uint64_t>(first_new, c->info().id);
+  conflicts_.clear();
+  rd_.cells_in_conflict(target, conflicts_);
+  for (CellHandle c : conflicts_)
+    if (c->info().id < first_new) add_old_cell(c, before);
+  fresh_.clear();
+  VertexHandle moved = rd_.insert(WeightedPoint(target, 0), info, fresh_);
+  bool keep = false;
+  if (moved != VertexHandle()) {
+    for (CellHandle c : fresh_) changed_.emplace_back(c, c->info().id);
+    keep = conforming(moved, info.dimension, after);
+    if (keep && rule == MoveRule::no_new_sliver)
+      keep = !(after.min_dihedral < sliver_bound_ && after.min_dihedral < before.min_dihedral);
+    if (keep && rule == MoveRule::fewer_slivers)
+      keep = after.slivers < before.slivers ||
+             (after.slivers == before.slivers && after.slivers > 0 && after.min_dihedral > before.min_dihedral);
+  }
+  if (keep) {
+    ++accepted_;
+    return {moved, true};
+  }
+  ++rejected_;
+  fresh_.clear();
+  if (moved != VertexHandle()) rd_.remove(moved, fresh_);
+  VertexHandle back = rd_.insert(WeightedPoint(origin, 0), info, fresh_);
+  return {back, false};
+}
+
+}  // namespace fcm

@@ -1,0 +1,56 @@
+#pragma once
+// Moving one vertex of the restricted Delaunay triangulation (paper 2.5 "Restriction and
+// Projection" and 2.6 "reprojection and validation"): the target is projected onto the vertex's
+// own patch, the vertex is removed and reinserted there, and the move is undone unless the
+// restricted triangulation around it stays conforming:
+//   - every restricted facet of the changed cells has one surface hit and its three vertices on
+//     its patch (tags never change, no topology violation);
+//   - a patch vertex keeps a disk of restricted facets, an interior vertex gets none;
+//   - no changed cell is a boundary cap (criteria.h), no point enters a protecting ball;
+//   - the quality rule of the caller holds (NODT: no new sliver; perturbation: fewer slivers).
+// Corners and crease vertices (the protecting balls) never move: the protection invariants of
+// protecting_balls.cpp would have to be re-established.
+#include <vector>
+
+#include "geometry_types.h"
+#include "restricted_delaunay.h"
+
+namespace fcm {
+
+enum class MoveRule {
+  no_new_sliver,  // NODT: reject if the worst changed cell is a new sliver (below the bound and worse)
+  fewer_slivers,  // perturbation: fewer slivers among the changed cells, or as many and a better worst
+};
+
+struct RegionQuality {
+  int slivers = 0;
+  double min_dihedral = 180;
+};
+
+class VertexRelocation {
+ public:
+  VertexRelocation(RestrictedDelaunay& rd, double sliver_bound) : rd_(rd), sliver_bound_(sliver_bound) {}
+
+  static bool movable(VertexHandle v);
+  // Target projected onto v's feature (its patch); interior vertices are not projected.
+  Point project(VertexHandle v, const Point& target) const;
+  // Moves v to `target` (already projected). Returns the vertex handle afterwards (new on success,
+  // the reinserted original otherwise) and whether the move was kept.
+  std::pair<VertexHandle, bool> move(VertexHandle v, const Point& target, MoveRule rule);
+
+  long accepted() const { return accepted_; }
+  long rejected() const { return rejected_; }
+  double sliver_bound() const { return sliver_bound_; }
+
+ private:
+  void add_old_cell(CellHandle c, RegionQuality& q);
+  bool conforming(VertexHandle v, VertexDimension dimension, RegionQuality& after);
+
+  RestrictedDelaunay& rd_;
+  double sliver_bound_;
+  std::vector<CellHandle> star_, conflicts_, fresh_;
+  std::vector<std::pair<CellHandle, std::uint64_t>> changed_;
+  long accepted_ = 0, rejected_ = 0;
+};
+
+}  // namespace fcm
