@@ -96,7 +96,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
                     parameters.radius_edge_ratio};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
   progress("refine", static_cast<long>(rd.number_of_vertices()), parameters.max_vertices, "started");
-  VertexRelocation relocation(rd, parameters.sliver_bound);
+  VertexRelocation relocation(rd, criteria, parameters.sliver_bound);
   Locking locking(rd.triangulation(), {parameters.lock_min_dihedral, parameters.lock_max_dihedral});
   NodtReport nodt_total;
   auto optimize = [&](int passes) {

@@ -60,6 +60,41 @@ void RestrictedDelaunay::remove(VertexHandle v, std::vector<CellHandle>& fresh) 
   fill_caches(fresh.begin() + first, fresh.end());
 }
 
+bool RestrictedDelaunay::move_in_place(VertexHandle v, const Point& p, std::vector<CellHandle>& fresh) {
+  star_.clear();
+  tr_.incident_cells(v, std::back_inserter(star_));
+  for (CellHandle c : star_)
+    for (int i = 0; i < 4; ++i)
+      if (tr_.is_infinite(c->neighbor(i)) || tr_.is_infinite(c)) return false;
+  const WeightedPoint old = v->point();
+  v->set_point(WeightedPoint(p, old.weight()));
+  auto orientation = tr_.geom_traits().orientation_3_object();
+  bool regular = true;
+  for (CellHandle c : star_) {
+    if (orientation(position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)), position(c->vertex(3))) !=
+        CGAL::POSITIVE) {
+      regular = false;
+      break;
+    }
+  }
+  for (std::size_t k = 0; regular && k < star_.size(); ++k) {
+    CellHandle c = star_[k];
+    for (int i = 0; i < 4 && regular; ++i) {
+      CellHandle n = c->neighbor(i);
+      regular = tr_.side_of_power_sphere(c, n->vertex(n->index(c))->point(), false) != CGAL::ON_BOUNDED_SIDE;
+    }
+  }
+  if (!regular) {
+    v->set_point(old);
+    return false;
+  }
+  std::size_t first = fresh.size();
+  fresh.insert(fresh.end(), star_.begin(), star_.end());
+  fill_caches(fresh.begin() + first, fresh.end());
+  hint_ = v->cell();
+  return true;
+}
+
 void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
   for (auto it = first; it != last; ++it) {
     compute_cell(*it);

@@ -23,6 +23,10 @@ class RestrictedDelaunay {
   // The cells created are appended to `fresh`, their caches filled.
   VertexHandle insert(const WeightedPoint& p, VertexInfo info, std::vector<CellHandle>& fresh);
   void remove(VertexHandle v, std::vector<CellHandle>& fresh);
+  // Moves v to p (its weight kept) without changing the combinatorics, when its star stays a
+  // positively oriented, locally regular set of cells; the star's caches are recomputed and its
+  // cells appended to `fresh`. Returns false, changing nothing, when the move needs flips.
+  bool move_in_place(VertexHandle v, const Point& p, std::vector<CellHandle>& fresh);
 
   // Cells whose orthosphere `p` (unweighted) is in conflict with: those an insertion would destroy.
   void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const;
@@ -53,7 +57,7 @@ class RestrictedDelaunay {
   double duplicate_tolerance2_;  // two surface hits closer than this are one hit (shared PSC edge)
   mutable CellHandle hint_;
   std::vector<SurfaceHit> hits_;
-  std::vector<CellHandle> dying_;
+  std::vector<CellHandle> dying_, star_;
 };
 
 }  // namespace fcm

@@ -18,8 +18,24 @@ Point VertexRelocation::project(VertexHandle v, const Point& target) const {
   return target;
 }
 
+int VertexRelocation::count_bad(CellHandle c) const {
+  int bad = 0;
+  if (is_mesh_cell(c)) {
+    Assessment a = assess_cell(rd_, criteria_, c);
+    bad += a.bad() && !a.guarded(criteria_);
+  }
+  for (int i = 0; i < 4; ++i)
+    if (c->info().facets[i].restricted()) {
+      Assessment a = assess_facet(rd_, criteria_, c, i);
+      bad += a.bad() && !a.guarded(criteria_);
+    }
+  return bad;
+}
+
 void VertexRelocation::add_old_cell(CellHandle c, RegionQuality& q) {
-  if (rd_.triangulation().is_infinite(c) || !is_mesh_cell(c)) return;
+  if (rd_.triangulation().is_infinite(c)) return;
+  q.bad += count_bad(c);
+  if (!is_mesh_cell(c)) return;
   double lo = dihedral_range(c).first;
   q.min_dihedral = std::min(q.min_dihedral, lo);
   q.slivers += lo < sliver_bound_;
@@ -42,6 +58,7 @@ bool VertexRelocation::conforming(VertexHandle v, VertexDimension dimension, Reg
           CGAL::squared_distance(position(v), position(u)) <= weight(u))
         return false;  // inside a protecting ball: the crease edges would no longer be guaranteed
     }
+    after.bad += count_bad(c);
     if (is_mesh_cell(c)) {
       if (cap_facet(rd_, c) >= 0) return false;
       double lo = dihedral_range(c).first;
@@ -68,16 +85,39 @@ bool VertexRelocation::conforming(VertexHandle v, VertexDimension dimension, Reg
   return true;
 }
 
+bool VertexRelocation::acceptable(VertexHandle v, VertexDimension dimension, MoveRule rule, const RegionQuality& before) {
+  RegionQuality after;
+  if (!conforming(v, dimension, after) || after.bad > before.bad) return false;
+  if (rule == MoveRule::no_new_sliver) return !(after.min_dihedral < sliver_bound_ && after.min_dihedral < before.min_dihedral);
+  return after.slivers < before.slivers ||
+         (after.slivers == before.slivers && after.slivers > 0 && after.min_dihedral > before.min_dihedral);
+}
+
 std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point& target, MoveRule rule) {
   const Point origin = position(v);
   const VertexInfo info = v->info();
   if (target == origin) return {v, false};
-  RegionQuality before, after;
+  RegionQuality before;
   star_.clear();
   rd_.triangulation().incident_cells(v, std::back_inserter(star_));
   for (CellHandle c : star_) add_old_cell(c, before);
 
   changed_.clear();
+  fresh_.clear();
+  if (rd_.move_in_place(v, target, fresh_)) {
+    // No flip needed: the changed cells are the star, the vertex keeps its handle.
+    for (CellHandle c : fresh_) changed_.emplace_back(c, c->info().id);
+    if (acceptable(v, info.dimension, rule, before)) {
+      ++accepted_;
+      return {v, true};
+    }
+    ++rejected_;
+    fresh_.clear();
+    if (rd_.move_in_place(v, origin, fresh_)) return {v, false};
+    // Cannot happen in exact arithmetic (the original star was regular); fall through to the
+    // general path from the moved position.
+    changed_.clear();
+  }
   fresh_.clear();
   rd_.remove(v, fresh_);
   std::uint64_t first_new = UINT64_MAX;
@@ -91,12 +131,7 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
   bool keep = false;
   if (moved != VertexHandle()) {
     for (CellHandle c : fresh_) changed_.emplace_back(c, c->info().id);
-    keep = conforming(moved, info.dimension, after);
-    if (keep && rule == MoveRule::no_new_sliver)
-      keep = !(after.min_dihedral < sliver_bound_ && after.min_dihedral < before.min_dihedral);
-    if (keep && rule == MoveRule::fewer_slivers)
-      keep = after.slivers < before.slivers ||
-             (after.slivers == before.slivers && after.slivers > 0 && after.min_dihedral > before.min_dihedral);
+    keep = acceptable(moved, info.dimension, rule, before);
   }
   if (keep) {
     ++accepted_;

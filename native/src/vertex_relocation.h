@@ -12,6 +12,7 @@
 // protecting_balls.cpp would have to be re-established.
 #include <vector>
 
+#include "criteria.h"
 #include "geometry_types.h"
 #include "restricted_delaunay.h"
 
@@ -24,12 +25,16 @@ enum class MoveRule {
 
 struct RegionQuality {
   int slivers = 0;
+  int bad = 0;  // cells and restricted facets failing a refinement criterion (above the min-size guard)
   double min_dihedral = 180;
 };
 
 class VertexRelocation {
  public:
-  VertexRelocation(RestrictedDelaunay& rd, double sliver_bound) : rd_(rd), sliver_bound_(sliver_bound) {}
+  // A move never adds elements that fail `criteria`: the optimisation creates no refinement work,
+  // so Algorithm 1's alternation terminates.
+  VertexRelocation(RestrictedDelaunay& rd, const Criteria& criteria, double sliver_bound)
+      : rd_(rd), criteria_(criteria), sliver_bound_(sliver_bound) {}
 
   static bool movable(VertexHandle v);
   // Target projected onto v's feature (its patch); interior vertices are not projected.
@@ -45,8 +50,12 @@ class VertexRelocation {
  private:
   void add_old_cell(CellHandle c, RegionQuality& q);
   bool conforming(VertexHandle v, VertexDimension dimension, RegionQuality& after);
+  bool acceptable(VertexHandle v, VertexDimension dimension, MoveRule rule, const RegionQuality& before);
+
+  int count_bad(CellHandle c) const;
 
   RestrictedDelaunay& rd_;
+  Criteria criteria_;
   double sliver_bound_;
   std::vector<CellHandle> star_, conflicts_, fresh_;
   std::vector<std::pair<CellHandle, std::uint64_t>> changed_;
