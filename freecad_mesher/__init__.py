@@ -16,7 +16,8 @@ from .core.errors import (  # noqa: F401  (the public error types)
 )
 
 __version__ = "0.1.0"
-_APP_API = ("make_mesh", "remesh", "compute_mesh", "store_mesh", "parameters_of")
+_APP_API = ("make_mesh", "make_mesh_object", "remesh", "add_to_analysis", "quality_of", "prepare_mesh",
+            "compute_mesh", "store_mesh", "parameters_of")
 
 
 def __getattr__(name):

@@ -131,7 +131,7 @@ def test_command_opens_the_panel_and_apply_meshes_in_the_background(gui_run):
 
 def test_commands_emit_the_lines_a_macro_would_contain(gui_run):
     console = [name for name in gui_run["checks"] if name.startswith("console shows:")]
-    assert len(console) == 4
+    assert len(console) == 3
     assert_checks(gui_run, *console)
 
 

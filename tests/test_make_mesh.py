@@ -149,3 +149,21 @@ def test_bad_sizes_raise_a_clear_error_and_leave_the_document_unchanged(doc, siz
     with pytest.raises(freecad_mesher.InvalidParameterError, match=message):
         freecad_mesher.make_mesh(doc, part, max_size=size)
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_object_first_then_mesh_in_a_worker_thread_as_the_task_panel_does(doc):
+    import threading
+    part = add_part(doc, parts.box(), "Box")
+    analysis = ObjectsFem.makeAnalysis(doc, "Analysis")
+    mesh = freecad_mesher.make_mesh_object(doc, part, max_size="3 mm", element_order="1st")
+    assert mesh.FemMesh.VolumeCount == 0
+    freecad_mesher.add_to_analysis(analysis, mesh)
+    request = freecad_mesher.prepare_mesh(mesh)  # main thread: parameters and a shape copy
+    results = []
+    worker = threading.Thread(target=lambda: results.append(request.run()))
+    worker.start()
+    worker.join(timeout=300)
+    freecad_mesher.store_mesh(mesh, results[0])
+    report = freecad_mesher.quality_of(mesh)
+    assert report.tets == mesh.FemMesh.VolumeCount > 0
+    assert [m for m in analysis.Group if m.isDerivedFrom("Fem::FemMeshObject")] == [mesh]

@@ -1,12 +1,15 @@
 """The scripting API: the calls a macro, a FEM set-up script and the GUI commands all use."""
 import json
+from dataclasses import dataclass
 
 import FreeCAD
 
 from ..core.errors import InvalidGeometryError, InvalidParameterError, MeshingError
 from ..core.parameters import MeshParameters
+from .femmesh_quality import femmesh_quality
 from .femmesh_writer import build_femmesh
 from .mesh_object import create_mesh_object, is_interleaved_mesh
+from . import preferences
 from .pipeline import mesh_shape
 from .self_check import check_constraint_nodes, small_feature_hint
 
@@ -24,19 +27,37 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     shape = _shape_of(part_obj)
-    volume_mesh = mesh_shape(shape, parameters, progress=progress, should_cancel=should_cancel)
+    volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None).run(
+        progress, should_cancel)
     femmesh = _checked_femmesh(volume_mesh, shape, _material_name(analysis, part_obj), parameters)
-    obj = create_mesh_object(doc)
+    obj = _new_mesh_object(doc, part_obj, parameters)
     try:
-        obj.Shape = part_obj
-        _store_parameters(obj, parameters)
         _store_result(obj, femmesh, volume_mesh)
         if analysis is not None:
-            _replace_analysis_mesh(analysis, obj)
+            add_to_analysis(analysis, obj)
     except Exception:
         doc.removeObject(obj.Name)
         raise
     return obj
+
+
+def make_mesh_object(doc, part_obj, max_size, element_order="2nd", **criteria):
+    """Create the mesh object with validated parameters, without meshing (remesh meshes it)."""
+    parameters = MeshParameters.from_kwargs(
+        _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
+    _shape_of(part_obj)
+    return _new_mesh_object(doc, part_obj, parameters)
+
+
+def add_to_analysis(analysis, mesh_obj):
+    """Make mesh_obj the analysis's only mesh (the others stay in the document)."""
+    group = [member for member in analysis.Group if not member.isDerivedFrom("Fem::FemMeshObject")]
+    analysis.Group = group + [mesh_obj]
+
+
+def quality_of(mesh_obj):
+    """QualityReport of any FEM mesh object's tetrahedra (ours, Gmsh's, Netgen's); None if it has none."""
+    return femmesh_quality(mesh_obj.FemMesh)
 
 
 def remesh(mesh_obj, progress=None, should_cancel=None):
@@ -47,6 +68,27 @@ def remesh(mesh_obj, progress=None, should_cancel=None):
     """
     store_mesh(mesh_obj, compute_mesh(mesh_obj, progress, should_cancel))
     return mesh_obj
+
+
+@dataclass
+class MeshRequest:
+    """What one meshing run needs, detached from the document: safe to run in a worker thread."""
+    shape: object  # a copy of the part's shape
+    parameters: MeshParameters
+    executable: str = None  # None: $FREECAD_MESHER_EXECUTABLE or the build tree
+
+    def run(self, progress=None, should_cancel=None):
+        return mesh_shape(self.shape, self.parameters, progress=progress,
+                          should_cancel=should_cancel, executable=self.executable)
+
+
+def prepare_mesh(mesh_obj):
+    """Read the object's parameters and copy its shape (main thread); run the result anywhere."""
+    parameters = parameters_of(mesh_obj)
+    if mesh_obj.Shape is None:
+        raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
+    return MeshRequest(_shape_of(mesh_obj.Shape).copy(), parameters,
+                       preferences.executable_path() or None)
 
 
 def parameters_of(mesh_obj):
@@ -66,11 +108,7 @@ def parameters_of(mesh_obj):
 
 def compute_mesh(mesh_obj, progress=None, should_cancel=None):
     """Run the whole meshing path for the object's Shape and properties; returns a VolumeMesh."""
-    parameters = parameters_of(mesh_obj)
-    if mesh_obj.Shape is None:
-        raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
-    return mesh_shape(_shape_of(mesh_obj.Shape), parameters, progress=progress,
-                      should_cancel=should_cancel)
+    return prepare_mesh(mesh_obj).run(progress, should_cancel)
 
 
 def store_mesh(mesh_obj, volume_mesh):
@@ -90,6 +128,13 @@ def _checked_femmesh(volume_mesh, shape, volume_group_name, parameters):
     return femmesh
 
 
+def _new_mesh_object(doc, part_obj, parameters):
+    obj = create_mesh_object(doc)
+    obj.Shape = part_obj
+    _store_parameters(obj, parameters)
+    return obj
+
+
 def _store_parameters(obj, parameters):
     obj.MaxSize = parameters.max_size
     obj.MinSize = parameters.min_size
@@ -107,11 +152,6 @@ def _store_result(obj, femmesh, volume_mesh):
     obj.MeshStatistics = json.dumps(statistics)
     FreeCAD.Console.PrintMessage(
         f"{obj.Label}: {len(volume_mesh.nodes)} nodes, {volume_mesh.quality.summary()}\n")
-
-
-def _replace_analysis_mesh(analysis, mesh_obj):
-    group = [member for member in analysis.Group if not member.isDerivedFrom("Fem::FemMeshObject")]
-    analysis.Group = group + [mesh_obj]
 
 
 def _analysis_of(obj):

@@ -33,11 +33,11 @@ class MeshInterleavedCommand:
             return
         document = selected.Document
         analysis = _active_analysis(document)
-        FreeCADGui.addModule("freecad_mesher.app.mesh_object")
-        FreeCADGui.doCommand("mesh = freecad_mesher.app.mesh_object.create_mesh_object(App.ActiveDocument)")
-        FreeCADGui.doCommand(f"mesh.Shape = App.ActiveDocument.{selected.Name}")
-        FreeCADGui.doCommand(f"mesh.MaxSize = '{preferences.default_max_size(selected.Shape):g} mm'")
-        FreeCADGui.doCommand(f"mesh.ElementOrder = {preferences.default_element_order()!r}")
+        FreeCADGui.addModule("freecad_mesher")
+        FreeCADGui.doCommand(
+            f"mesh = freecad_mesher.make_mesh_object(App.ActiveDocument, App.ActiveDocument.{selected.Name}, "
+            f"max_size='{preferences.default_max_size(selected.Shape):g} mm', "
+            f"element_order={preferences.default_element_order()!r})")
         if analysis is not None:
             _emit_analysis_membership(analysis)
         FreeCADGui.doCommand("App.ActiveDocument.recompute()")
@@ -65,6 +65,8 @@ class QualityReportCommand:
     def Activated(self):
         selected = _single_selection()
         FreeCADGui.addModule("freecad_mesher.gui.quality_dialog")
+        FreeCADGui.addModule("freecad_mesher")
+        FreeCADGui.doCommand(f"print(freecad_mesher.quality_of(App.ActiveDocument.{selected.Name}).summary())")
         FreeCADGui.doCommand("freecad_mesher.gui.quality_dialog.show_quality_report("
                              f"App.ActiveDocument.{selected.Name})")
 
@@ -113,16 +115,12 @@ def _active_analysis(document):
 def _emit_analysis_membership(analysis):
     """One mesh per analysis (as make_mesh does): a mesh already there leaves the analysis group
     but stays in the document."""
-    target = f"App.ActiveDocument.{analysis.Name}"
     others = [m for m in analysis.Group if m.isDerivedFrom("Fem::FemMeshObject")]
+    FreeCADGui.doCommand(f"freecad_mesher.add_to_analysis(App.ActiveDocument.{analysis.Name}, mesh)")
     if others:
-        FreeCADGui.doCommand(f"{target}.Group = [m for m in {target}.Group "
-                             "if not m.isDerivedFrom('Fem::FemMeshObject')] + [mesh]")
         FreeCAD.Console.PrintMessage(
             f"{', '.join(m.Label for m in others)} left {analysis.Label} (one mesh per analysis) "
             f"and stay in the document\n")
-    else:
-        FreeCADGui.doCommand(f"{target}.addObject(mesh)")
 
 
 COMMANDS = ["FemMesher_MeshInterleaved", "FemMesher_QualityReport", "FemMesher_ClearMesh"]

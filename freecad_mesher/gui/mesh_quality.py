@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..app.femmesh_quality import femmesh_tets
 from ..core.quality import dihedral_angles, quality_report
 
 HIGHLIGHT_COLOR = (1.0, 0.0, 0.0)
@@ -30,24 +31,16 @@ class TetQuality:
 
 def tet_quality(femmesh):
     """TetQuality of the FemMesh's tetrahedra; None when it holds none."""
-    element_ids, element_nodes = [], []
-    for volume in femmesh.Volumes:
-        nodes = femmesh.getElementNodes(volume)
-        if len(nodes) in (4, 10):
-            element_ids.append(volume)
-            element_nodes.append(nodes)
-    if not element_ids:
+    tets = femmesh_tets(femmesh)
+    if tets is None:
         return None
-    coordinates = femmesh.Nodes
-    position = {node_id: row for row, node_id in enumerate(coordinates)}
-    points = np.array([tuple(vector) for vector in coordinates.values()], dtype=float)
-    tets = np.array([[position[n] for n in nodes[:4]] for nodes in element_nodes], dtype=np.int64)
+    points, corners, element_ids = tets
     return TetQuality(
-        report=quality_report(points, tets),
+        report=quality_report(points, corners),
         points=points,
-        tets=tets,
-        element_ids=np.array(element_ids, dtype=np.int64),
-        smallest_dihedral=dihedral_angles(points, tets).min(axis=1),
+        tets=corners,
+        element_ids=element_ids,
+        smallest_dihedral=dihedral_angles(points, corners).min(axis=1),
     )
 
 

@@ -1,6 +1,7 @@
 """One meshing run in a worker thread, polled from FreeCAD's main thread.
 
-The worker runs app.api.compute_mesh, which touches no document; the main thread drains the
+The main thread prepares the request (parameters and a copy of the shape); the worker runs it,
+touching no document; the main thread drains the
 progress events (a QTimer in the task panel), and calls store_mesh itself when the job is done.
 Nothing here talks to Qt or to FreeCAD's console: both belong to the main thread.
 """
@@ -13,11 +14,11 @@ from ..core.errors import MeshingCancelledError
 
 
 class MeshingJob:
-    def __init__(self, mesh_obj, compute=api.compute_mesh):
+    def __init__(self, mesh_obj):
         self.mesh_obj = mesh_obj
+        self._request = api.prepare_mesh(mesh_obj)  # here, in the main thread
         self.result = None  # the VolumeMesh, once finished without error
         self.error = None  # the exception, once failed or cancelled
-        self._compute = compute
         self._events = queue.Queue()
         self._cancel = threading.Event()
         self._thread = threading.Thread(target=self._run, name="freecad_mesher job", daemon=True)
@@ -58,8 +59,7 @@ class MeshingJob:
 
     def _run(self):
         try:
-            result = self._compute(self.mesh_obj, progress=self._progress,
-                                   should_cancel=self._cancel.is_set)
+            result = self._request.run(progress=self._progress, should_cancel=self._cancel.is_set)
         except BaseException as error:  # noqa: B036  (handed to the main thread, which reports it)
             self.error = error
         else:

@@ -74,9 +74,8 @@ def main(driver):
     driver.check("log shows the mesher's progress", "Done:" in log_text and "s " in log_text, log_text[-600:])
     console = find_widget(window, "Gui::PythonConsole", visible=False)
     console_text = console.toPlainText() if console is not None else ""
-    for line in ("mesh = freecad_mesher.app.mesh_object.create_mesh_object(App.ActiveDocument)",
-                 f"mesh.Shape = App.ActiveDocument.{box.Name}",
-                 f"App.ActiveDocument.{analysis.Name}.addObject(mesh)",
+    for line in (f"mesh = freecad_mesher.make_mesh_object(App.ActiveDocument, App.ActiveDocument.{box.Name}, ",
+                 f"freecad_mesher.add_to_analysis(App.ActiveDocument.{analysis.Name}, mesh)",
                  f"App.ActiveDocument.{mesh.Name}.MaxSize = '{MESH_SIZE}'"):
         driver.check(f"console shows: {line}", line in console_text, console_text[-1500:])
 
