@@ -98,6 +98,40 @@ def cgal_arguments(h):
             "--facet-angle", "25", "--cell-radius-edge", "2", "--seed", "0"]
 
 
+SHARP_DEGREES = 10.0
+
+
+def sharp_edges(inventory):
+    """B-rep edge numbers along which the two faces' normals differ by more than SHARP_DEGREES
+    somewhere (sampled at 7 points): the creases. Tangent edges (fillet borders) and seams are
+    left out of CGAL's features: CGAL 5.5's protection of feature curves does not terminate
+    where protected curves meet tangentially (seen on fillets_holes: stuck in
+    Protect_edges_sizing_field), and Mesh_3 is normally given sharp features only."""
+    faces_of = {}
+    for face_number, edge_numbers in inventory.face_edges.items():
+        for number in edge_numbers:
+            faces_of.setdefault(number, []).append(face_number)
+    sharp = set()
+    for number, face_numbers in faces_of.items():
+        distinct = sorted(set(face_numbers))
+        if len(distinct) != 2:
+            continue  # a seam (one face on both sides)
+        edge = inventory.edge(number)
+        first, last = edge.ParameterRange
+        for k in range(7):
+            point = edge.valueAt(first + (last - first) * (k + 0.5) / 7.0)
+            normals = []
+            for face_number in distinct:
+                face = inventory.face(face_number)
+                u, v = face.Surface.parameter(point)
+                normals.append(face.normalAt(u, v))
+            cosine = max(-1.0, min(1.0, normals[0].dot(normals[1]) / (normals[0].Length * normals[1].Length)))
+            if math.degrees(math.acos(cosine)) > SHARP_DEGREES:
+                sharp.add(number)
+                break
+    return sharp
+
+
 def load_cgal(part, h, workdir):
     shape, FreeCAD = _freecad_shape(part)
     from freecad_mesher.app.inventory import take_inventory
@@ -110,7 +144,11 @@ def load_cgal(part, h, workdir):
 
     def job():
         t0 = time.perf_counter()
-        surface = tessellate(take_inventory(shape), h)
+        inventory = take_inventory(shape)
+        surface = tessellate(inventory, h)
+        sharp = sharp_edges(inventory)
+        keep = np.isin(surface.crease_ids, sorted(sharp))
+        surface.crease_segments, surface.crease_ids = surface.crease_segments[keep], surface.crease_ids[keep]
         write_mesh(psc, surface.to_medit())
         t_tessellation = time.perf_counter() - t0
         run = subprocess.run([driver, psc, output, *cgal_arguments(h)], capture_output=True, text=True)
@@ -120,6 +158,7 @@ def load_cgal(part, h, workdir):
         mesh = read_mesh(output)
         stats["time_tessellation"] = t_tessellation
         stats["psc_triangles"] = len(surface.triangles)
+        stats["feature_edges"] = f"{len(sharp)} sharp of {len(inventory.edges)} B-rep edges"
         return mesh.vertices, mesh.tetrahedra, {"native_stats": stats, "mesh_step_s": stats["time_total"],
                                                 "parameters": cgal_arguments(h)}
     return job, {"version": version, "freecad": ".".join(FreeCAD.Version()[:3])}

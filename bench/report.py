@@ -27,8 +27,11 @@ TIMED = {
     "netgen": "`OCCGeometry(step).GenerateMesh(maxh=h)` (surface, volume, its default optimisation "
               "steps), nodes and tets copied out",
     "cgal": "our inventory + tessellation (the same PSC our mesher gets), the cgal-mesh3 process "
-            "(polyhedral domain with every B-rep edge as a feature polyline, refinement, ODT, "
-            "perturb, exude, MEDIT output), reading its output",
+            "(polyhedral domain; the sharp B-rep edges, where the two faces' normals differ by more "
+            "than 10 degrees, as feature polylines; refinement, ODT, perturb, exude, MEDIT output), "
+            "reading its output. Tangent edges and seams are not given as features: CGAL 5.5's "
+            "feature protection does not terminate where protected curves meet tangentially "
+            "(fillets_holes with every edge protected: still in Protect_edges_sizing_field after 400 s)",
     "tetgen": "Gmsh 1D + 2D surface mesh at `MeshSizeMax=h`, then `tetgen` (PyPI; TetGen 1.6) with "
               "switches `pq` + `a<h^3/(6 sqrt 2)>` (the volume of the regular tet of edge h)",
 }

@@ -116,6 +116,11 @@ static double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+// Progress on stderr, so that a job killed by the benchmark's timeout says where it was.
+static void phase(const char* name, double seconds, std::size_t cells) {
+  std::cerr << "PHASE " << name << " done in " << seconds << " s, " << cells << " cells in complex" << std::endl;
+}
+
 int main(int argc, char** argv) try {
   if (argc >= 2 && std::string(argv[1]) == "--version") {
     std::cout << "cgal-mesh3 CGAL " << CGAL_VERSION_STR << std::endl;
@@ -153,12 +158,14 @@ int main(int argc, char** argv) try {
   if (!polyhedron.is_closed()) throw std::runtime_error("the input surface is not closed");
   auto polylines = crease_polylines(input);
   double t_read = seconds_since(t0);
+  phase("read", t_read, 0);
 
   auto t1 = std::chrono::steady_clock::now();
   CGAL::Random random(seed);
   Mesh_domain domain(polyhedron, &random);
   domain.add_features(polylines.begin(), polylines.end());
   double t_domain = seconds_since(t1);
+  phase("domain", t_domain, 0);
 
   Mesh_criteria criteria(params::edge_size = edge_size, params::facet_angle = facet_angle,
                          params::facet_size = facet_size, params::facet_distance = facet_distance,
@@ -168,17 +175,21 @@ int main(int argc, char** argv) try {
                                       params::no_perturb(), params::no_exude());
   double t_refine = seconds_since(t2);
   std::size_t refined_cells = c3t3.number_of_cells_in_complex();
+  phase("refine", t_refine, refined_cells);
 
   auto t3 = std::chrono::steady_clock::now();
   if (lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain);
   if (odt) CGAL::odt_optimize_mesh_3(c3t3, domain);
   double t_smooth = seconds_since(t3);
+  phase(lloyd ? "lloyd" : "odt", t_smooth, c3t3.number_of_cells_in_complex());
   auto t4 = std::chrono::steady_clock::now();
   if (perturb) CGAL::perturb_mesh_3(c3t3, domain);
   double t_perturb = seconds_since(t4);
+  phase("perturb", t_perturb, c3t3.number_of_cells_in_complex());
   auto t5 = std::chrono::steady_clock::now();
   if (exude) CGAL::exude_mesh_3(c3t3);
   double t_exude = seconds_since(t5);
+  phase("exude", t_exude, c3t3.number_of_cells_in_complex());
 
   auto t6 = std::chrono::steady_clock::now();
   std::unordered_map<Tr::Vertex_handle, std::size_t> index;
