@@ -14,12 +14,22 @@ endfunction()
 
 # Meshing at max-size ~ 1/5 of the part (and finer for the cube).
 fcm_check(mesh_cube cube --args "--max-size 2")
-fcm_check(mesh_cube_fine cube --args "--max-size 1")
-fcm_check(mesh_long_box long_box --args "--max-size 2")
+fcm_check(mesh_cube_fine cube --args "--max-size 1 --mode refine")
+fcm_check(mesh_long_box long_box --args "--max-size 2 --mode refine")
 fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
 fcm_check(mesh_wedge wedge --args "--max-size 2")
 fcm_check(mesh_plate plate --args "--max-size 2")
+# Modes (paper's comparison) and the quality the optimisation must reach.
+fcm_check(mode_refine cube --args "--max-size 2 --mode refine" --expect-stat "batches=1" --expect-stat "nodt_moves=0")
+fcm_check(mode_refine_then_optimize cylinder --args "--max-size 2 --mode refine-then-optimize"
+          --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=10")
+fcm_check(quality_cylinder cylinder --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "tet10_inverted=0"
+          --expect-stat "min_dihedral>=14")
+fcm_check(quality_wedge30 wedge --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=14")
+fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps=0")
+fcm_check(deterministic_seed cube --args "--max-size 2 --seed 7" --expect-stat "tets_dihedral_under_5=0")
+fcm_check(bad_mode cube --args "--max-size 2 --mode fast" --expect-exit 3 --expect-message "mode expects")
 fcm_check(limit_reached cube --args "--max-size 0.5 --max-vertices 100" --expect-exit 4 --expect-message "max-vertices")
 
 # Invalid PSC: exit 2, message names the face or edge.

@@ -65,6 +65,8 @@ def main():
     ap.add_argument("--expect-exit", type=int, default=0)
     ap.add_argument("--expect-message", default="")
     ap.add_argument("--validate", action="store_true")
+    ap.add_argument("--expect-stat", action="append", default=[],
+                    help="KEY>=VALUE or KEY<=VALUE or KEY=VALUE on the STATS line, e.g. min_dihedral>=14")
     o = ap.parse_args()
 
     command = [o.fcm_tet] + (["--validate", o.input] if o.validate else [o.input, o.output]) + o.args.split()
@@ -88,6 +90,15 @@ def main():
     stats = json.loads(stats_lines[0][6:])
     if stats["topology_violations"] != 0:
         fail("topology_violations = %d" % stats["topology_violations"])
+    for condition in o.expect_stat:
+        for op in (">=", "<=", "="):
+            if op in condition:
+                key, value = condition.split(op)
+                break
+        actual, value = stats.get(key), float(value)
+        ok = actual is not None and {">=": actual >= value, "<=": actual <= value, "=": actual == value}[op]
+        if not ok:
+            fail("STATS %s = %r, expected %s%s" % (key, actual, op, value))
 
     in_points, in_ints = read_medit(o.input)
     points, ints = read_medit(o.output)
