@@ -193,8 +193,9 @@ def _markdown(env, runs, histograms):
 
 def _summary(env, runs):
     lines = ["## Summary per mesher", "",
-             "Over the parts that every listed mesher meshed at that size, and all parts for the worst angle. "
-             "\"parts < 15°\" counts the parts with at least one tet whose smallest dihedral angle is under 15.", ""]
+             "Over the runs of that mesher and size that finished (ok / runs). \"parts < 15°\" counts the "
+             "parts with at least one tet whose smallest dihedral angle is under 15 degrees; \"median ours÷\" "
+             "is the median over parts where both finished of our tets/s over this mesher's.", ""]
     header = ["mesher", "size", "ok / runs", "worst min dih", "median min dih", "parts < 15°", "median tets/s",
               "median ours÷", "median peak MiB"]
     lines.append("| " + " | ".join(header) + " |")

@@ -349,14 +349,14 @@ def main():
         with open(os.path.join(out, "results.json"), "w") as stream:
             json.dump({"environment": environment, "runs": records}, stream, indent=1, default=str)
 
-    for name in names:
-        if name not in parts:
-            for label in size_labels:
+    # All parts at the small size first, then the large: a run cut short still has a full table.
+    for label in size_labels:
+        for name in names:
+            if name not in parts:
                 for mesher in meshers:
                     records.append({"part": name, "size": label, "mesher": mesher,
                                     "status": "failed: the part could not be built (see work/parts.log)"})
-            continue
-        for label in size_labels:
+                continue
             h = (sizes.get(name) or {}).get(label)
             if h is None:
                 raise SystemExit(f"no {label} size for {name} in {SIZES_FILE}: run with --calibrate")
