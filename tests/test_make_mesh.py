@@ -15,9 +15,10 @@ from freecad_mesher.core.second_order import tet10_jacobians
 
 
 def femmesh_arrays(femmesh):
-    node_ids = sorted(femmesh.Nodes)
+    coordinates = femmesh.Nodes  # builds a new dict on every access: read it once
+    node_ids = sorted(coordinates)
     position = {node_id: i for i, node_id in enumerate(node_ids)}
-    nodes = np.array([tuple(femmesh.Nodes[n]) for n in node_ids])
+    nodes = np.array([tuple(coordinates[n]) for n in node_ids])
     volumes = np.array([[position[n] for n in femmesh.getElementNodes(v)] for v in femmesh.Volumes])
     return nodes, volumes
 
