@@ -19,7 +19,24 @@ def register_view_provider(factory):
     _view_provider_factory = factory
 
 
-class InterleavedMeshProxy:
+class StatelessProxy:
+    """A document or view proxy whose state lives entirely in properties: nothing to pickle.
+    Both protocols: FreeCAD 0.20 calls __getstate__/__setstate__, 1.x calls dumps/loads."""
+
+    def __getstate__(self):
+        return None
+
+    def __setstate__(self, state):
+        return None
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+
+class InterleavedMeshProxy(StatelessProxy):
     """Python proxy: the meshing parameters live in document properties, persisted in the FCStd."""
 
     Type = MESH_OBJECT_TYPE
@@ -60,19 +77,6 @@ class InterleavedMeshProxy:
 
     def onDocumentRestored(self, obj):
         self.attach_properties(obj)
-
-    # Both pickling protocols: FreeCAD 0.20 calls __getstate__, 1.x calls dumps.
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 def create_mesh_object(doc, name="FEMMeshInterleaved"):

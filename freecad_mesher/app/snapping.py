@@ -35,8 +35,8 @@ def locate_boundary_vertices(mesh):
 def snapped_vertices(mesh, location, inventory):
     """Vertex coordinates with corners, crease and patch vertices moved onto the CAD."""
     points = np.array(mesh.vertices, dtype=float)
-    patches_of_vertex = _patches_by_vertex(mesh)
-    creases_of_vertex = _creases_by_vertex(mesh)
+    patches_of_vertex = _refs_by_vertex(mesh.triangles, mesh.triangle_refs)
+    creases_of_vertex = _refs_by_vertex(mesh.edges, mesh.edge_refs)
     for index in np.flatnonzero(location.corner):
         points[index] = _vector_tuple(inventory.vertex(int(location.corner[index])).Point)
     for index in np.flatnonzero((location.corner == 0) & (location.crease > 0)):
@@ -66,20 +66,13 @@ def project_onto_face(face, point):
         return _vector_tuple(face.distToShape(Part.Vertex(vector))[1][0][0])
 
 
-def _patches_by_vertex(mesh):
-    patches = {}
-    for triangle, ref in zip(mesh.triangles, mesh.triangle_refs):
-        for vertex in triangle:
-            patches.setdefault(int(vertex), set()).add(int(ref))
-    return patches
-
-
-def _creases_by_vertex(mesh):
-    creases = {}
-    for segment, ref in zip(mesh.edges, mesh.edge_refs):
-        for vertex in segment:
-            creases.setdefault(int(vertex), set()).add(int(ref))
-    return creases
+def _refs_by_vertex(elements, refs):
+    """For each vertex, the set of refs (patch or crease ids) of the elements around it."""
+    by_vertex = {}
+    for element, ref in zip(elements.tolist(), refs.tolist()):
+        for vertex in element:
+            by_vertex.setdefault(vertex, set()).add(ref)
+    return by_vertex
 
 
 def _closest(candidates, point):

@@ -9,7 +9,7 @@ from . import mesh_quality
 from .resources import icon
 
 
-class ViewProviderInterleavedMesh:
+class ViewProviderInterleavedMesh(mesh_object.StatelessProxy):
     def __init__(self, view_object):
         view_object.Proxy = self
 
@@ -71,19 +71,6 @@ class ViewProviderInterleavedMesh:
             report = QtGui.QAction(QtGui.QIcon(icon("quality_report.svg")), "Mesh quality report", menu)
             report.triggered.connect(lambda: _show_report(view_object.Object))
             menu.addAction(report)
-
-    # Both pickling protocols: FreeCAD 0.20 calls __getstate__, 1.x calls dumps.
-    def __getstate__(self):
-        return None
-
-    def __setstate__(self, state):
-        return None
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
 
 
 def _hide(part):
