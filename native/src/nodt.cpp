@@ -11,6 +11,8 @@ bool nodt_position(const RegularTriangulation& tr, VertexHandle v, Point& result
   thread_local std::vector<CellHandle> cells;
   cells.clear();
   tr.incident_cells(v, std::back_inserter(cells));
+  // Sums in cell-id order: the result must not depend on the walk.
+  std::sort(cells.begin(), cells.end(), [](CellHandle a, CellHandle b) { return a->info().id < b->info().id; });
   const Point x = position(v);
   Vector weighted(0, 0, 0), boundary(0, 0, 0);
   double volume = 0;

@@ -3,6 +3,7 @@
 #include "restricted_delaunay.h"
 
 #include <algorithm>
+#include <array>
 
 namespace fcm {
 
@@ -39,6 +40,7 @@ VertexHandle RestrictedDelaunay::insert(const WeightedPoint& p, VertexInfo info,
     tr_.incident_cells(v, std::back_inserter(fresh));
   }
   fill_caches(fresh.begin() + first, fresh.end());
+  hint_ = v->cell();
   return v;
 }
 
@@ -56,8 +58,8 @@ void RestrictedDelaunay::remove(VertexHandle v, std::vector<CellHandle>& fresh) 
   for (CellHandle c : dying_) c->info().id = 0;
   std::size_t first = fresh.size();
   tr_.remove_and_give_new_cells(v, std::back_inserter(fresh));
-  hint_ = fresh.size() > first ? fresh[first] : tr_.infinite_cell();
   fill_caches(fresh.begin() + first, fresh.end());
+  hint_ = fresh.size() > first ? fresh[first] : tr_.infinite_cell();
 }
 
 bool RestrictedDelaunay::move_in_place(VertexHandle v, const Point& p, std::vector<CellHandle>& fresh) {
@@ -95,7 +97,40 @@ bool RestrictedDelaunay::move_in_place(VertexHandle v, const Point& p, std::vect
   return true;
 }
 
+namespace {
+
+// CGAL's vertex removal builds the new cells from maps keyed by handles, so the layout of a cell
+// (which vertex has index 0..3) and the order of the new cells follow memory addresses. Every
+// floating-point construction reads the vertices in index order, so the layout is made canonical:
+// the two vertices of smallest insertion id first, the other two in the order that keeps the
+// permutation even (orientation unchanged). Neighbours move with their opposite vertices.
+void canonical_layout(CellHandle c) {
+  std::array<int, 4> p = {0, 1, 2, 3};
+  std::sort(p.begin(), p.end(), [&](int a, int b) { return c->vertex(a)->info().id < c->vertex(b)->info().id; });
+  int inversions = 0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) inversions += p[a] > p[b];
+  if (inversions % 2) std::swap(p[2], p[3]);
+  if (p == std::array<int, 4>{0, 1, 2, 3}) return;
+  VertexHandle v[4] = {c->vertex(p[0]), c->vertex(p[1]), c->vertex(p[2]), c->vertex(p[3])};
+  CellHandle n[4] = {c->neighbor(p[0]), c->neighbor(p[1]), c->neighbor(p[2]), c->neighbor(p[3])};
+  c->set_vertices(v[0], v[1], v[2], v[3]);
+  c->set_neighbors(n[0], n[1], n[2], n[3]);
+}
+
+std::array<std::uint64_t, 4> vertex_ids(CellHandle c) {
+  return {c->vertex(0)->info().id, c->vertex(1)->info().id, c->vertex(2)->info().id, c->vertex(3)->info().id};
+}
+
+}  // namespace
+
 void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
+  // Cell ids (tie-breaks, canonical sides) in an order that depends on the vertices only.
+  for (auto it = first; it != last; ++it) canonical_layout(*it);
+  std::sort(first, last, [](CellHandle a, CellHandle b) { return vertex_ids(a) < vertex_ids(b); });
+  // Each vertex starts its incident-cell walks from a cell chosen the same way on every run.
+  for (auto it = first; it != last; ++it)
+    for (int k = 0; k < 4; ++k) (*it)->vertex(k)->set_cell(*it);
   for (auto it = first; it != last; ++it) {
     compute_cell(*it);
     for (int k = 0; k < 4; ++k) (*it)->vertex(k)->info().locked = false;

@@ -46,3 +46,14 @@ fcm_check(bad_index bad_index --args "--max-size 2" --expect-exit 3 --expect-mes
 fcm_check(bad_negative_count bad_negative_count --args "--max-size 2" --expect-exit 3 --expect-message "negative count")
 fcm_check(bad_max_size cube --args "--max-size -1" --expect-exit 3 --expect-message "max-size")
 fcm_check(missing_file does_not_exist --args "--max-size 2" --expect-exit 3 --expect-message "cannot open")
+
+# Determinism (same input + options + seed = byte-identical output), default mode, on real parts
+# copied from the FreeCAD tessellation (tests/data). Two runs in one test, compared byte for byte.
+function(fcm_twice name input)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DFCM_TET=$<TARGET_FILE:fcm-tet> -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/data/${input}.mesh
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} "-DARGS=${ARGN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60)
+endfunction()
+fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
+fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
