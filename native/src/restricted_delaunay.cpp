@@ -131,6 +131,7 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
   // Each vertex starts its incident-cell walks from a cell chosen the same way on every run.
   for (auto it = first; it != last; ++it)
     for (int k = 0; k < 4; ++k) (*it)->vertex(k)->set_cell(*it);
+  const std::uint64_t first_id = next_cell_id_;
   for (auto it = first; it != last; ++it) {
     compute_cell(*it);
     for (int k = 0; k < 4; ++k) (*it)->vertex(k)->info().locked = false;
@@ -138,6 +139,40 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
   for (auto it = first; it != last; ++it)
     for (int i = 0; i < 4; ++i)
       if (!(*it)->info().facets[i].computed) compute_facet(*it, i);
+  // Inside flags: a cell whose dual edge to a neighbour of known side meets no surface triangle
+  // is on the neighbour's side (the surface is closed), which saves most ray-shooting tests; only
+  // the cells left (dual edges crossing the surface all around) ask the domain.
+  const std::size_t count = static_cast<std::size_t>(last - first);
+  known_.assign(count, 0);
+  auto is_known = [&](CellHandle n) {
+    if (tr_.is_infinite(n)) return true;
+    std::uint64_t id = n->info().id;
+    return id < first_id || known_[id - first_id];
+  };
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (std::size_t k = 0; k < count; ++k) {
+      CellHandle c = first[k];
+      if (known_[c->info().id - first_id]) continue;
+      if (tr_.is_infinite(c)) {
+        known_[c->info().id - first_id] = 1;
+        progress = true;
+        continue;
+      }
+      for (int i = 0; i < 4; ++i) {
+        CellHandle n = c->neighbor(i);
+        if (tr_.is_infinite(n) || c->info().facets[i].surface_hits != 0 || !is_known(n)) continue;
+        c->info().inside = n->info().inside;
+        known_[c->info().id - first_id] = 1;
+        progress = true;
+        break;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    CellHandle c = first[k];
+    if (!known_[c->info().id - first_id]) c->info().inside = domain_.is_inside(c->info().orthocenter);
+  }
 }
 
 void RestrictedDelaunay::compute_cell(CellHandle c) {
@@ -149,7 +184,6 @@ void RestrictedDelaunay::compute_cell(CellHandle c) {
     if (c->vertex(k)->info().dimension == VertexDimension::far) info.has_far_vertex = true;
   info.orthocenter = robust_traits_.construct_weighted_circumcenter_3_object()(
       c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
-  info.inside = domain_.is_inside(info.orthocenter);
 }
 
 void RestrictedDelaunay::compute_facet(CellHandle c, int i) {

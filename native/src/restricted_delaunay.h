@@ -58,6 +58,7 @@ class RestrictedDelaunay {
   mutable CellHandle hint_;
   std::vector<SurfaceHit> hits_;
   std::vector<CellHandle> dying_, star_;
+  std::vector<char> known_;
 };
 
 }  // namespace fcm
