@@ -37,8 +37,12 @@ def test_calculix_solves_with_every_element_valid(main_job_output):
 
 
 def test_pressure_is_applied_on_every_boundary_facet_of_the_bore(main_job_output):
-    inp = next(WORK.glob("*.inp")).read_text()
-    pressure_block = inp.split("*DLOAD", 1)[1].split("*", 1)[0]
-    loaded_facets = [line for line in pressure_block.splitlines() if line.strip() and not line.startswith("**")]
+    lines = next(WORK.glob("*.inp")).read_text().splitlines()
+    loaded_facets = []
+    for line in lines[lines.index("*DLOAD") + 1:]:
+        if line.startswith("*") and not line.startswith("**"):
+            break  # the next keyword ends the block; "**" lines are comments
+        if line.strip() and not line.startswith("**"):
+            loaded_facets.append(line)
     bore = re.search(r"BorePressure: .* \((\d+) boundary facets\)", main_job_output)
     assert bore and len(loaded_facets) == int(bore.group(1)) > 0
