@@ -65,6 +65,21 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
   return p;
 }
 
+// Final vertex count of the triangulation, for progress bars only: 6 vertices per max-size cube
+// of enclosed volume, half the PSC vertex count for the surface, 100 for the far box and the
+// protection (bracket at 4: estimate 4048, final 3896).
+long estimate_vertex_count(const MeditMesh& surface, double max_size) {
+  double volume = 0;
+  for (std::size_t t = 0; t + 2 < surface.triangles.size(); t += 3) {
+    const double* a = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t])];
+    const double* b = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t + 1])];
+    const double* c = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t + 2])];
+    volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+  }
+  double estimate = 6 * std::abs(volume) / (max_size * max_size * max_size) + 0.5 * surface.point_refs.size() + 100;
+  return estimate < 1e15 ? static_cast<long>(estimate) : static_cast<long>(1e15);
+}
+
 MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParameters& requested,
                                      const ProgressCallback& progress) {
   using Clock = std::chrono::steady_clock;
@@ -95,7 +110,12 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   Criteria criteria{parameters.max_size, parameters.min_size, parameters.facet_distance, parameters.facet_radius_edge,
                     parameters.radius_edge_ratio};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
-  progress("refine", static_cast<long>(rd.number_of_vertices()), parameters.max_vertices, "started");
+  refinement.set_estimated_vertices(estimate_vertex_count(surface, parameters.max_size));
+  auto refine_progress = [&](const std::string& text) {
+    long done = static_cast<long>(rd.number_of_vertices());
+    progress("refine", done, refinement.progress_total(done), text);
+  };
+  refine_progress("started");
   VertexRelocation relocation(rd, criteria, parameters.sliver_bound);
   Locking locking(rd.triangulation(), {parameters.lock_min_dihedral, parameters.lock_max_dihedral});
   NodtReport nodt_total;
@@ -117,8 +137,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
       long batch = std::max<long>(64, static_cast<long>(rd.number_of_vertices()) / 2);
       result.status = refinement.run(batch, inserted);
       ++batches;
-      progress("refine", static_cast<long>(rd.number_of_vertices()), parameters.max_vertices,
-               "batch " + std::to_string(batches) + ": " + std::to_string(inserted) + " inserted");
+      refine_progress("batch " + std::to_string(batches) + ": " + std::to_string(inserted) + " inserted");
       if (inserted == 0 || result.status != MeshStatus::success) break;
       auto t0 = Clock::now();
       optimize(std::min(kPassesPerBatch, parameters.nodt_iterations));

@@ -165,11 +165,16 @@ MeshStatus Refinement::run(long batch, long& inserted) {
     process(task);
     if (insertions_ - reported >= 2000) {
       reported = insertions_;
-      progress_("refine", static_cast<long>(rd_.number_of_vertices()), max_vertices_,
+      long done = static_cast<long>(rd_.number_of_vertices());
+      progress_("refine", done, progress_total(done),
                 std::to_string(facet_queue_.size()) + " facets and " + std::to_string(cell_queue_.size()) +
                     " cells queued");
     }
   }
+}
+
+long Refinement::progress_total(long done) const {
+  return std::min(max_vertices_, std::max(done, estimated_vertices_));
 }
 
 void Refinement::add_statistics(Statistics& statistics) const {

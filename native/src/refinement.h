@@ -25,6 +25,10 @@ class Refinement {
   // Forget the queues and assess every element again (after vertices moved).
   void reset_queues();
   void add_statistics(Statistics& statistics) const;
+  // Total of the `PROGRESS refine` lines: the estimated final vertex count, never below `done`
+  // and never above --max-vertices.
+  void set_estimated_vertices(long estimate) { estimated_vertices_ = estimate; }
+  long progress_total(long done) const;
 
  private:
   struct Task {
@@ -54,6 +58,7 @@ class Refinement {
   CreaseProtection& protection_;
   Criteria criteria_;
   long max_vertices_;
+  long estimated_vertices_ = 0;
   const ProgressCallback& progress_;
   std::priority_queue<Task> facet_queue_, cell_queue_;
   std::vector<CellHandle> fresh_;
