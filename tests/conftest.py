@@ -18,6 +18,11 @@ sys.path += [FREECAD_LIB, f"{FREECAD_SHARE}/Mod/Fem", f"{FREECAD_SHARE}/Ext"]
 
 import FreeCAD  # noqa: E402  (must come before Part and Fem)
 
+# FreeCAD puts the user Mod folders first on sys.path; an installed copy of the add-on there must
+# not shadow the checkout under test.
+sys.path.remove(str(REPOSITORY))
+sys.path.insert(0, str(REPOSITORY))
+
 
 @pytest.fixture
 def doc():

@@ -39,7 +39,9 @@ def _mesh_in(folder, inventory, surface, parameters, report, should_cancel, exec
     try:
         write_mesh(input_path, surface.to_medit())
     except OSError as error:
-        raise MeshingError(f"cannot write the mesher input in {folder}: {error}") from None
+        raise MeshingError(
+            f"cannot write the mesher input in {folder}: {error}; free disk space there or "
+            f"point TMPDIR elsewhere") from None
     stats = run_mesher(
         [input_path, output_path, *parameters.native_arguments()],
         executable=executable,

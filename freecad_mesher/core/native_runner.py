@@ -138,10 +138,16 @@ def _result(returncode, stats, stderr_lines, memory_limit_mb):
         return stats
     if returncode in _EXIT_ERRORS:
         raise _EXIT_ERRORS[returncode](message or f"the mesher refused the input (exit {returncode})")
-    if memory_limit_mb is not None and ("bad_alloc" in message or returncode == -signal.SIGKILL):
+    if "out of memory" in message or "bad_alloc" in message or (
+            memory_limit_mb is not None and returncode == -signal.SIGKILL):
+        limit = f"under memory_limit_mb = {memory_limit_mb}" if memory_limit_mb else "of the machine"
         raise MeshingLimitError(
-            f"the mesher ran out of memory under memory_limit_mb = {memory_limit_mb}; "
-            f"raise the limit or choose a larger max_size"
+            f"the mesher ran out of memory {limit}; raise the limit or choose a larger max_size"
+        )
+    if returncode == -signal.SIGXFSZ:
+        raise MeshingLimitError(
+            "the mesher could not write its output (file size limit reached); "
+            "free disk space in the temporary folder or point TMPDIR elsewhere"
         )
     if returncode < 0:
         name = signal.Signals(-returncode).name
