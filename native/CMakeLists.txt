@@ -43,3 +43,9 @@ target_link_libraries(fcm-tet PRIVATE fcm_mesher)
 
 enable_testing()
 add_subdirectory(tests)
+
+# libFuzzer target for the reader + PSC validation (fuzz/README section); clang only, off by default.
+option(FCM_BUILD_FUZZER "Build the libFuzzer target fuzz_medit_reader (clang)" OFF)
+if(FCM_BUILD_FUZZER)
+  add_subdirectory(fuzz)
+endif()

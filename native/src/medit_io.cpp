@@ -127,7 +127,11 @@ MeditMesh read_medit(const std::string& path) {
   if (!file) throw InputError(InputErrorKind::file, "cannot open '" + path + "'");
   std::stringstream buffer;
   buffer << file.rdbuf();
-  Tokenizer in(buffer.str(), path);
+  return parse_medit(buffer.str(), path);
+}
+
+MeditMesh parse_medit(const std::string& text, const std::string& source_name) {
+  Tokenizer in(text, source_name);
 
   MeditMesh mesh;
   bool seen_version = false, seen_end = false;

@@ -25,6 +25,8 @@ struct MeditMesh {
 // Throws InputError(file) naming the line and section at fault: truncated data, bad counts,
 // non-finite coordinates, indices out of range, unknown sections.
 MeditMesh read_medit(const std::string& path);
+// The same parser on the file's contents already in memory; `source_name` prefixes the messages.
+MeditMesh parse_medit(const std::string& text, const std::string& source_name);
 // Throws InputError(file) when the file cannot be written.
 void write_medit(const std::string& path, const MeditMesh& mesh);
 
