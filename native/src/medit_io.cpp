@@ -54,7 +54,8 @@ class Tokenizer {
     long long count = next_integer(section);
     if (count < 0) fail(std::string("negative count in section ") + section);
     std::size_t remaining = text_.size() - pos_;
-    if (static_cast<unsigned long long>(count) * numbers_per_entry > remaining / 2 + 1)
+    // Divide rather than multiply: count * numbers_per_entry wraps for counts near 2^62.
+    if (static_cast<unsigned long long>(count) > (remaining / 2 + 1) / numbers_per_entry)
       fail(std::string("count ") + std::to_string(count) + " in section " + section +
            " exceeds what the rest of the file holds (truncated file?)");
     return static_cast<std::size_t>(count);
