@@ -37,10 +37,11 @@ import numpy as np  # noqa: E402
 MESHERS = ("ours", "gmsh_del", "gmsh_hxt", "netgen", "cgal", "tetgen")
 
 
-def rss_mib():
+def rss_mib(field="VmRSS"):
+    """This process's resident set (VmRSS) or its peak since exec (VmHWM), MiB."""
     with open("/proc/self/status") as status:
         for line in status:
-            if line.startswith("VmRSS:"):
+            if line.startswith(field + ":"):
                 return int(line.split()[1]) / 1024.0
     return float("nan")
 
@@ -179,11 +180,20 @@ def _gmsh_session(part):
     return gmsh
 
 
-def _gmsh_nodes(gmsh):
+def _gmsh_mesh(gmsh, dim):
+    """Gmsh's nodes (n, 3) and its elements of dimension `dim` (tets or triangles), 0-based."""
     tags, coords, _ = gmsh.model.mesh.getNodes()
     index = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
     index[tags.astype(np.int64)] = np.arange(len(tags))
-    return coords.reshape(-1, 3), index
+    expected_type, corners = {3: (4, 4), 2: (2, 3)}[dim]
+    elements = []
+    for element_type, _, node_tags in zip(*gmsh.model.mesh.getElements(dim)):
+        if element_type != expected_type:
+            raise RuntimeError(f"Gmsh made {dim}D elements of type {element_type}, not {expected_type}")
+        elements.append(index[node_tags.astype(np.int64)].reshape(-1, corners))
+    if not elements:
+        raise RuntimeError(f"Gmsh made no {dim}D elements")
+    return coords.reshape(-1, 3), np.vstack(elements)
 
 
 def load_gmsh(part, h, algorithm):
@@ -198,15 +208,8 @@ def load_gmsh(part, h, algorithm):
         t1 = time.perf_counter()
         gmsh.model.mesh.generate(3)
         t2 = time.perf_counter()
-        nodes, index = _gmsh_nodes(gmsh)
-        tets = []
-        for element_type, _, node_tags in zip(*gmsh.model.mesh.getElements(3)):
-            if element_type != 4:
-                raise RuntimeError(f"Gmsh made 3D elements of type {element_type}, not tets")
-            tets.append(index[node_tags.astype(np.int64)].reshape(-1, 4))
-        if not tets:
-            raise RuntimeError("Gmsh made no tetrahedra")
-        return nodes, np.vstack(tets), {"mesh_step_s": t2 - t1, "surface_s": t1 - t0,
+        nodes, tets = _gmsh_mesh(gmsh, 3)
+        return nodes, tets, {"mesh_step_s": t2 - t1, "surface_s": t1 - t0,
                                         "parameters": {"Mesh.MeshSizeMax": h, "Mesh.Algorithm3D": algorithm,
                                                        "Mesh.Optimize": 1}}
     return job, {"version": gmsh.__version__}
@@ -241,13 +244,7 @@ def load_tetgen(part, h):
         gmsh.option.setNumber("Mesh.MeshSizeMax", h)
         t0 = time.perf_counter()
         gmsh.model.mesh.generate(2)
-        nodes, index = _gmsh_nodes(gmsh)
-        triangles = []
-        for element_type, _, node_tags in zip(*gmsh.model.mesh.getElements(2)):
-            if element_type != 2:
-                raise RuntimeError(f"Gmsh made 2D elements of type {element_type}, not triangles")
-            triangles.append(index[node_tags.astype(np.int64)].reshape(-1, 3))
-        triangles = np.vstack(triangles)
+        nodes, triangles = _gmsh_mesh(gmsh, 2)
         used = np.unique(triangles)
         remap = np.full(len(nodes), -1, dtype=np.int64)
         remap[used] = np.arange(len(used))
@@ -289,6 +286,11 @@ def main(argv):
     meta.update(details)
     meta["wall_s"] = timed.wall
     meta["cpu_s"] = timed.cpu
+    # Peak memory, read here rather than from the parent's wait4: a child's ru_maxrss starts at
+    # its parent's resident set at fork (the benchmark process's, ~100 MiB late in a run). VmHWM
+    # is this process's own peak since exec; a child process of the job (fcm-tet, cgal-mesh3)
+    # reports at least the job's RSS at its fork, which is below VmHWM, so the max is exact.
+    meta["job_peak_rss_mib"] = rss_mib("VmHWM")
     meta["children_max_rss_mib"] = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
     np.savez(prefix + ".npz", nodes=np.asarray(nodes, dtype=float), tets=np.asarray(tets, dtype=np.int64))
     with open(prefix + ".json", "w") as out:

@@ -146,7 +146,8 @@ def run_job(mesher, part, size_label, h, timeout):
               "timeout_s": timeout, "load_average_before": os.getloadavg()[0]}
     code, process_wall, usage = run_process(command, timeout, prefix + ".log")
     record["process_wall_s"] = process_wall
-    record["peak_rss_mib"] = usage.ru_maxrss / 1024.0
+    # Not the peak of the job: a child's ru_maxrss starts at this process's RSS at fork (see jobs.py).
+    record["wait4_max_rss_mib"] = usage.ru_maxrss / 1024.0
     record["process_cpu_s"] = usage.ru_utime + usage.ru_stime
     if code is None:
         record["status"] = f"timeout: killed after {timeout:g} s"
@@ -161,6 +162,7 @@ def run_job(mesher, part, size_label, h, timeout):
         record.update({key: meta.get(key) for key in
                        ("wall_s", "cpu_s", "load_s", "mesh_step_s", "surface_s", "rss_before_job_mib",
                         "children_max_rss_mib", "version", "parameters", "native_stats")})
+        record["peak_rss_mib"] = max(meta["job_peak_rss_mib"], meta["children_max_rss_mib"])
         record["meta"] = {k: v for k, v in meta.items() if k not in record}
         if len(tets) == 0:
             record["status"] = "failed: no tetrahedra"
@@ -302,7 +304,15 @@ def main():
     parser.add_argument("--timeout-large", type=float, default=600.0)
     parser.add_argument("--calibrate", action="store_true", help="re-pick bench/sizes.json with our mesher")
     parser.add_argument("--no-snapshot", action="store_true", help="use native/build and freecad_mesher/ directly")
+    parser.add_argument("--matched-from", metavar="RESULTS_JSON",
+                        help="run the peers (default gmsh_del,gmsh_hxt,netgen,tetgen) at the large size once "
+                             "more, with h scaled so that each lands near our tet count of that run "
+                             "(h x (N_peer / N_ours)^(1/3)); results in bench/results-matched/")
     args = parser.parse_args()
+    if args.matched_from:
+        args.meshers = args.meshers or "gmsh_del,gmsh_hxt,netgen,tetgen"
+        args.sizes = "large"
+        args.out = args.out or os.path.join(common.BENCH, "results-matched")
 
     names = args.parts.split(",") if args.parts else list(QUICK_PARTS if args.quick else PART_ORDER)
     meshers = args.meshers.split(",") if args.meshers else list(MESHERS)
@@ -349,6 +359,15 @@ def main():
         with open(os.path.join(out, "results.json"), "w") as stream:
             json.dump({"environment": environment, "runs": records}, stream, indent=1, default=str)
 
+    if args.matched_from:
+        environment["matched_from"] = os.path.relpath(os.path.abspath(args.matched_from), common.REPOSITORY)
+        environment["size_labels"] = ["large_matched"]
+        run_matched(args, parts, meshers, records, save)
+        save()
+        report.write(out)
+        print(f"done in {time.time() - started:.0f} s: {out}/results.md")
+        return 0
+
     # All parts at the small size first, then the large: a run cut short still has a full table.
     for label in size_labels:
         for name in names:
@@ -376,6 +395,32 @@ def main():
     return 0
 
 
+def run_matched(args, parts, meshers, records, save):
+    """Each peer again at the large size, at the h that should give it our tet count."""
+    with open(args.matched_from) as stream:
+        previous = json.load(stream)["runs"]
+
+    def find(part, mesher):
+        return next((r for r in previous if r["part"] == part and r["size"] == "large" and r["mesher"] == mesher
+                     and r["status"].startswith("ok")), None)
+
+    for name in parts:
+        ours = find(name, "ours")
+        if ours is None:
+            continue
+        records.append(dict(ours, size="large_matched", note=f"copied from {args.matched_from}"))
+        for mesher in meshers:
+            peer = find(name, mesher)
+            if peer is None:
+                continue
+            h = peer["max_size"] * (peer["quality"]["tets"] / ours["quality"]["tets"]) ** (1.0 / 3.0)
+            record = run_job(mesher, parts[name], "large_matched", float(f"{h:.4g}"), args.timeout_large)
+            record["same_h_tets"] = peer["quality"]["tets"]
+            records.append(record)
+            print(_one_line(record), flush=True)
+            save()
+
+
 def _predicted_timeout(records, part, mesher, label, part_sizes, timeout):
     """Skip a large job that would not finish in time, judged from the same mesher's small job."""
     if label != "large":
@@ -387,8 +432,10 @@ def _predicted_timeout(records, part, mesher, label, part_sizes, timeout):
         return f"timeout: not run, the small job already timed out ({small['status']})"
     if not small["status"].startswith("ok"):
         return None
-    ratio = ((part_sizes.get("large_tets_at_calibration") or TARGETS["large"])
-             / (part_sizes.get("small_tets_at_calibration") or TARGETS["small"]))
+    # How many times more tets the large job makes: our calibration counts where both are known,
+    # else the volume scaling (h_small / h_large)^3.
+    known = part_sizes.get("large_tets_at_calibration"), part_sizes.get("small_tets_at_calibration")
+    ratio = known[0] / known[1] if all(known) else (part_sizes["small"] / part_sizes["large"]) ** 3
     predicted = small["wall_s"] * ratio
     if predicted > timeout:
         return (f"timeout: not run, predicted {predicted:.0f} s > {timeout:g} s "
@@ -403,7 +450,8 @@ def _one_line(record):
     return (f"{record['part']:15s} {record['size']:5s} {record['mesher']:9s} h={record['max_size']:<7.4g} "
             f"{q['tets']:8d} tets {record['wall_s']:7.2f} s {record['tets_per_s']:9.0f} tets/s "
             f"min/max dih {q['min_dihedral']:5.2f}/{q['max_dihedral']:6.2f} <5/10/15 "
-            f"{q['tets_under_5']}/{q['tets_under_10']}/{q['tets_under_15']} peak {record['peak_rss_mib']:.0f} MiB")
+            f"{q['tets_under_5']}/{q['tets_under_10']}/{q['tets_under_15']} peak {record['peak_rss_mib']:.0f} MiB "
+            f"cpu {record['cpu_s']:.2f} s")
 
 
 if __name__ == "__main__":
