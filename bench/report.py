@@ -141,8 +141,9 @@ def _markdown(env, runs, histograms):
     lines += ["", SIZE_MAPPING, "",
               "Columns: **CPU s** user + system time of the job (with its child processes); **step s** the "
               "mesher's own core step (ours / CGAL: the native process; Gmsh: the 3D step; TetGen: "
-              "tetrahedralize; Netgen: = wall); **tets/s** = tets / wall s; **ours÷** = our tets/s over "
-              "this mesher's on the same part and size; **edge/h** mean edge length over h; dihedral "
+              "tetrahedralize; Netgen: not separable, blank); **tets/s** = tets / wall s; **ours÷** = our tets/s over "
+              "this mesher's on the same part and size; **tets/CPU s** and **ours÷ CPU** the same on CPU time (less "
+              "sensitive to other load on the machine); **edge/h** mean edge length over h; dihedral "
               "angles in degrees; **<5/<10/<15** tets whose smallest dihedral angle is under 5/10/15 "
               "degrees; **RR** radius ratio 3 r_in / R_circ (1 = regular); **peak MiB** the largest "
               "resident set of the job's process tree (Python interpreter and libraries included; "
@@ -151,7 +152,8 @@ def _markdown(env, runs, histograms):
               "applied to every mesher's output.", ""]
     lines += _summary(env, runs)
     lines += ["", "## All runs", ""]
-    header = ["part", "size", "h", "mesher", "wall s", "CPU s", "step s", "tets/s", "ours÷", "vertices", "tets",
+    header = ["part", "size", "h", "mesher", "wall s", "CPU s", "step s", "tets/s", "ours÷", "tets/CPU s",
+              "ours÷ CPU", "vertices", "tets",
               "edge/h", "min dih", "max dih", "<5", "<10", "<15", "min RR", "mean RR", "peak MiB", "base",
               "vol err %"]
     lines.append("| " + " | ".join(header) + " |")
@@ -163,10 +165,13 @@ def _markdown(env, runs, histograms):
             continue
         q = r["quality"]
         ratio = _ours_rate(runs, r)
+        cpu_ratio = _ours_rate(runs, r, "tets_per_cpu_s")
         lines.append("| " + " | ".join([
             r["part"], r["size"], f"{r['max_size']:.4g}", MESHER_NAMES[r["mesher"]] + ("" if r["status"] == "ok" else f" ({r['status']})"),
             _fmt(r["wall_s"]), _fmt(r["cpu_s"]), _fmt(r.get("mesh_step_s")), f"{r['tets_per_s']:.0f}",
             "" if ratio is None or r["mesher"] == "ours" else f"{ratio:.2f}",
+            f"{r['tets_per_cpu_s']:.0f}",
+            "" if cpu_ratio is None or r["mesher"] == "ours" else f"{cpu_ratio:.2f}",
             str(q["vertices"]), str(q["tets"]), _fmt(r["edge_length_mean"] / r["max_size"]),
             _fmt(q["min_dihedral"]), _fmt(q["max_dihedral"]), str(q["tets_under_5"]), str(q["tets_under_10"]),
             str(q["tets_under_15"]), _fmt(q["min_radius_ratio"], 3), _fmt(q["mean_radius_ratio"], 3),
@@ -197,7 +202,7 @@ def _summary(env, runs):
              "parts with at least one tet whose smallest dihedral angle is under 15 degrees; \"median ours÷\" "
              "is the median over parts where both finished of our tets/s over this mesher's.", ""]
     header = ["mesher", "size", "ok / runs", "worst min dih", "median min dih", "parts < 15°", "median tets/s",
-              "median ours÷", "median peak MiB"]
+              "median ours÷", "median ours÷ CPU", "median peak MiB"]
     lines.append("| " + " | ".join(header) + " |")
     lines.append("|" + "---|" * len(header))
     for label in env["size_labels"]:
@@ -209,10 +214,11 @@ def _summary(env, runs):
             if not mine:
                 continue
             if not ok:
-                lines.append(f"| {MESHER_NAMES[key]} | {label} | 0 / {len(mine)} | | | | | | |")
+                lines.append(f"| {MESHER_NAMES[key]} | {label} | 0 / {len(mine)} | | | | | | | |")
                 continue
             worst = min(ok, key=lambda r: r["quality"]["min_dihedral"])
             ratios = [x for x in (_ours_rate(runs, r) for r in ok) if x is not None]
+            cpu_ratios = [x for x in (_ours_rate(runs, r, "tets_per_cpu_s") for r in ok) if x is not None]
             lines.append("| " + " | ".join([
                 MESHER_NAMES[key], label, f"{len(ok)} / {len(mine)}",
                 f"{worst['quality']['min_dihedral']:.2f} ({worst['part']})",
@@ -220,6 +226,7 @@ def _summary(env, runs):
                 str(sum(r["quality"]["tets_under_15"] > 0 for r in ok)),
                 f"{statistics.median(r['tets_per_s'] for r in ok):.0f}",
                 "" if key == "ours" or not ratios else f"{statistics.median(ratios):.2f}",
+                "" if key == "ours" or not cpu_ratios else f"{statistics.median(cpu_ratios):.2f}",
                 f"{statistics.median(r['peak_rss_mib'] for r in ok):.0f}"]) + " |")
     return lines
 

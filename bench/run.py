@@ -362,6 +362,7 @@ def main():
     if args.matched_from:
         environment["matched_from"] = os.path.relpath(os.path.abspath(args.matched_from), common.REPOSITORY)
         environment["size_labels"] = ["large_matched"]
+        environment["meshers"] = ["ours"] + [m for m in meshers if m != "ours"]
         run_matched(args, parts, meshers, records, save)
         save()
         report.write(out)
