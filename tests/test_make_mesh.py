@@ -114,6 +114,9 @@ def test_first_order_mesh_and_analysis_replacement(doc):
                      if femmesh.getGroupElementType(g) == "Volume"]
     assert volume_groups == ["Steel_Solid1"]  # the analysis's only material names it
     assert second.MaxSize.Value == pytest.approx(2.5)
+    assert second.MinSize.Value == 0.0 and second.FacetDistance.Value == 0.0  # auto: follow MaxSize
+    second.MaxSize = 3.5
+    assert freecad_mesher.parameters_of(second).min_size == pytest.approx(3.5 / 50)
 
 
 def test_same_seed_gives_the_same_mesh(doc):

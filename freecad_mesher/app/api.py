@@ -136,9 +136,12 @@ def _new_mesh_object(doc, part_obj, parameters):
 
 
 def _store_parameters(obj, parameters):
+    # A default that follows max_size is stored as 0 ("auto"), so it keeps following MaxSize.
+    defaults = MeshParameters(max_size=parameters.max_size)
     obj.MaxSize = parameters.max_size
-    obj.MinSize = parameters.min_size
-    obj.FacetDistance = parameters.facet_distance
+    obj.MinSize = 0.0 if parameters.min_size == defaults.min_size else parameters.min_size
+    obj.FacetDistance = (0.0 if parameters.facet_distance == defaults.facet_distance
+                         else parameters.facet_distance)
     obj.FacetRadiusEdge = parameters.facet_radius_edge
     obj.RadiusEdgeRatio = parameters.radius_edge_ratio
     obj.Seed = parameters.seed
