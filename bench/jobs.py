@@ -257,12 +257,23 @@ def load_tetgen(part, h):
     return job, {"version": f"tetgen (PyPI) {tetgen.__version__}", "gmsh": gmsh.__version__}
 
 
+def pin_to_one_cpu():
+    """Single-threaded for real: the job and every thread or process it starts may run on one CPU
+    only (BENCH_CPU, default the last one; BENCH_CPU=none to leave it free). Netgen uses a second
+    thread now and then despite SetNumThreads(1) (CPU time above wall time on two parts)."""
+    choice = os.environ.get("BENCH_CPU", str(os.cpu_count() - 1))
+    if choice != "none":
+        os.sched_setaffinity(0, {int(choice)})
+    return choice
+
+
 def main(argv):
     mesher, part_json, h, prefix = argv[1], argv[2], float(argv[3]), argv[4]
+    cpu = pin_to_one_cpu()
     with open(part_json) as stream:
         part = json.load(stream)
     workdir = os.path.dirname(prefix)
-    meta = {"mesher": mesher, "part": part["name"], "max_size": h, "pid": os.getpid()}
+    meta = {"mesher": mesher, "part": part["name"], "max_size": h, "pid": os.getpid(), "cpu_affinity": cpu}
     with Timer() as load:
         if mesher == "ours":
             job, info = load_ours(part, h)

@@ -8,6 +8,7 @@ import math
 import os
 import statistics
 import sys
+import textwrap
 
 MESHER_NAMES = {
     "ours": "ours (fcm-tet)",
@@ -112,7 +113,7 @@ def _markdown(env, runs, histograms):
     snapshot = env.get("ours_snapshot") or {}
     lines = ["# Tetrahedral mesher benchmark", ""]
     lines += [f"- date: {env['date']}; whole run {env.get('elapsed_s', 0) / 60:.1f} min",
-              f"- reproduce: `{env['command']}` (in the repository root; `bench/run.sh` installs what it needs)",
+              f"- reproduce: `{env['command'].strip()}` (in the repository root; `bench/run.sh` installs what it needs)",
               f"- machine: {m['nproc']} cores, {m['cpu']}, {m['memory']}, Linux {m['kernel']}, Debian {m['debian']}, "
               f"Python {m['python']}",
               f"- load average (1 min) at start {env['load_average_start'][0]:.2f}, at end "
@@ -127,7 +128,10 @@ def _markdown(env, runs, histograms):
               f"libcgal-dev, driver `bench/cgal_mesh3`), {versions.get('tetgen', 'TetGen ?')}",
               "- single-threaded: every job runs with OMP/TBB/OpenBLAS threads = 1; Gmsh `General.NumThreads=1`, "
               "`Mesh.MaxNumThreads1D/2D/3D=1`; Netgen `pyngcore.SetNumThreads(1)`; the CGAL driver is built "
-              "with `Sequential_tag` and without TBB; TetGen and ours are sequential code.",
+              "with `Sequential_tag` and without TBB; TetGen and ours are sequential code"
+              + ("; every job is pinned to one CPU (`sched_setaffinity`)." if any(
+                  r.get("meta", {}).get("cpu_affinity") not in (None, "none") for r in runs) else
+                 "; jobs were not pinned to one CPU in this run (see the notes under Failures)."),
               f"- timeouts: {env['timeouts_s']['small']:g} s (small), {env['timeouts_s']['large']:g} s (large); "
               "a large job whose small job predicts more (small wall x tet ratio) is not run and is recorded "
               "as a timeout.",
@@ -183,6 +187,12 @@ def _markdown(env, runs, histograms):
     for r in failures:
         lines.append(f"- {MESHER_NAMES[r['mesher']]} on {r['part']} ({r['size']}, h={_fmt(r.get('max_size'), 4)}): "
                      f"{r['status']}")
+    threaded = [r for r in runs if _ok(r) and r["cpu_s"] > 1.15 * r["wall_s"] and r["cpu_s"] > 0.5]
+    for r in threaded:
+        lines.append(f"- {MESHER_NAMES[r['mesher']]} on {r['part']} ({r['size']}) used more than one CPU: "
+                     f"{r['cpu_s']:.2f} CPU s in {r['wall_s']:.2f} s wall"
+                     + ("" if r.get("meta", {}).get("cpu_affinity") not in (None, "none") else
+                        " (this run did not pin jobs to one CPU; later runs do, see bench/jobs.py)"))
     inverted = [r for r in runs if _ok(r) and (r.get("inverted_tets") or r.get("zero_volume_tets"))]
     for r in inverted:
         lines.append(f"- {MESHER_NAMES[r['mesher']]} on {r['part']} ({r['size']}): {r['inverted_tets']} inverted, "
@@ -253,7 +263,7 @@ def _histograms(folder, runs):
             axis.set_xlim(0, 180)
             axis.set_xticks(range(0, 181, 30))
             if not _ok(r):
-                axis.text(90, 0.5, r["status"][:60], ha="center", va="center", fontsize=8, wrap=True,
+                axis.text(90, 0.5, textwrap.fill(r["status"][:160], 48), ha="center", va="center", fontsize=8,
                           transform=axis.get_xaxis_transform())
                 axis.set_yticks([])
                 continue
