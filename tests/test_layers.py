@@ -1,6 +1,5 @@
 """The import table of DESIGN.md section 2, checked on the source with ast."""
 import ast
-from pathlib import Path
 
 from conftest import REPOSITORY
 

@@ -9,7 +9,7 @@ import FreeCAD
 
 from ..app import preferences
 from . import view_provider
-from .commands import COMMANDS, register_commands
+from .commands import COMMANDS, register_commands  # noqa: F401  (COMMANDS: read by InitGui.py)
 
 
 class _ExecutablePreferenceObserver:
