@@ -55,24 +55,23 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
 
     edges, edge_of_tet = tet_edges(tets)
     straight = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
-    curved, on_cad = _curved_mid_nodes(straight, edges, native_mesh, inventory)
-    tet10 = np.hstack([tets, len(points) + edge_of_tet])
-    mid_nodes = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
-    nodes = np.vstack([points, mid_nodes])
-    _check_jacobians(nodes, tet10, native_mesh)
-    tet10 = tet10[:, _TO_SMESH_TET10]
     edge_index = {tuple(e): i for i, e in enumerate(edges.tolist())}
+    curved, on_cad = _curved_mid_nodes(straight, edge_index, native_mesh, inventory)
+    tet10 = np.hstack([tets, len(points) + edge_of_tet])
+    mid_nodes, inverted = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
+    _report_inverted(inverted, tet10, native_mesh)
+    nodes = np.vstack([points, mid_nodes])
+    tet10 = tet10[:, _TO_SMESH_TET10]
     face_mids = np.array([[edge_index[tuple(sorted((int(f[i]), int(f[j]))))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
     return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, 1, quality, native_stats)
 
 
-def _curved_mid_nodes(straight, edges, native_mesh, inventory):
+def _curved_mid_nodes(straight, index, native_mesh, inventory):
     """Edge midpoints with those of crease and boundary edges projected onto their CAD edge or
     face; also returns which mid-nodes lie on the CAD."""
     mids = straight.copy()
-    index = {tuple(e): i for i, e in enumerate(edges.tolist())}
     projected = set()
     for (a, b), crease in zip(native_mesh.edges.tolist(), native_mesh.edge_refs.tolist()):
         i = index.get((min(a, b), max(a, b)))
@@ -85,7 +84,7 @@ def _curved_mid_nodes(straight, edges, native_mesh, inventory):
             if i not in projected:
                 mids[i] = project_onto_face(inventory.face(patch), mids[i])
                 projected.add(i)  # once, although two triangles share the edge
-    on_cad = np.zeros(len(edges), dtype=bool)
+    on_cad = np.zeros(len(straight), dtype=bool)
     on_cad[list(projected)] = True
     return mids, on_cad
 
@@ -101,12 +100,12 @@ def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
     and its interior ones stay on their chords. Interior mid-nodes are free (no constraint looks
     for them), so around each inverted element a pattern search moves them, one at a time, to
     the position that most raises the smallest Jacobian of the elements sharing them. The CAD
-    mid-nodes never move. Elements that stay inverted are reported by _check_jacobians.
+    mid-nodes never move. Returns the mid-nodes and the elements that stay inverted.
     """
     mids = curved.copy()
     inverted = np.flatnonzero(tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1) <= 0.0)
     if len(inverted) == 0:
-        return mids
+        return mids, inverted
     elements_of_mid = {}
     for element, row in enumerate(edge_of_tet.tolist()):
         for mid in row:
@@ -141,15 +140,13 @@ def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
         inverted = np.flatnonzero(tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1) <= 0.0)
         if len(inverted) == 0:
             break
-    return mids
+    return mids, inverted
 
 
-def _check_jacobians(nodes, tet10, native_mesh):
-    determinants = tet10_jacobians(nodes[tet10])
-    inverted = determinants.min(axis=1) <= 0.0
-    if np.any(inverted):
+def _report_inverted(inverted, tet10, native_mesh):
+    if len(inverted):
         raise MeshingError(
-            f"{int(inverted.sum())} second-order elements have a non-positive Jacobian after their "
+            f"{len(inverted)} second-order elements have a non-positive Jacobian after their "
             f"mid-nodes were curved onto {_faces_touching(native_mesh, tet10[inverted, :4])}; "
             f"choose a smaller max_size near those faces, or element_order='1st'"
         )
