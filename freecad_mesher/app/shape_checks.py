@@ -1,0 +1,111 @@
+"""Checks on the B-rep before any meshing work starts.
+
+Geometry the mesher cannot mesh at the requested sizes is refused at once, naming the faces,
+edges or vertices at fault and what would resolve it, instead of after minutes of refinement
+ending in a failed volume check (a 1e-3 mm wall in a 10 mm part at max_size 2 took 200 s).
+"""
+import dataclasses
+from itertools import combinations
+
+import Part
+
+from ..core.errors import InvalidGeometryError
+
+# Two faces are "opposite" (the two sides of a wall or of a slit) when their outward normals at
+# the closest points make more than 120 degrees. Faces that meet at a step or at a narrow
+# chamfer or fillet are closer to parallel or perpendicular and are not refused here.
+_OPPOSITE_NORMALS_COSINE = -0.5
+
+
+def check_shape(inventory, parameters):
+    """Raise InvalidGeometryError for geometry that cannot be meshed with `parameters`."""
+    _check_nothing_outside_the_solids(inventory)
+    _check_no_feature_thinner_than_min_size(inventory, parameters)
+
+
+def _check_nothing_outside_the_solids(inventory):
+    """A compound of a solid and loose faces, edges or vertices: only the solid can be meshed."""
+    loose = []
+    for kind, entities, owners, children_of in (
+            ("Face", inventory.faces, inventory.solids, lambda solid: solid.Faces),
+            ("Edge", inventory.edges, inventory.faces, lambda face: face.Edges),
+            ("Vertex", inventory.vertices, inventory.edges, lambda edge: edge.Vertexes)):
+        owned = {child.hashCode() for owner in owners for child in children_of(owner)}
+        loose += [f"{kind}{number}" for number, entity in enumerate(entities, start=1)
+                  if entity.hashCode() not in owned]
+    if loose:
+        listed = ", ".join(loose[:8]) + (f" and {len(loose) - 8} more" if len(loose) > 8 else "")
+        raise InvalidGeometryError(
+            f"the shape holds {listed} outside its solid(s): loose geometry cannot be meshed as a "
+            f"volume; mesh the solid alone or remove them (Part > Compound > Explode compound)"
+        )
+
+
+@dataclasses.dataclass
+class _ThinFeature:
+    faces: tuple  # inventory face numbers
+    gap: float
+    kind: str  # "wall" (material between the faces) or "slit" (air between them)
+    area: float  # of the smaller face
+
+
+def _check_no_feature_thinner_than_min_size(inventory, parameters):
+    """Two faces of one solid that share no edge or vertex yet face each other closer than
+    min_size: the restricted Delaunay refinement cannot separate them, so it refines to
+    min_size everywhere near them and then leaves part of the solid unmeshed."""
+    found = [feature for solid in inventory.solids
+             for feature in _thin_features(inventory, solid, parameters.min_size)]
+    if not found:
+        return
+    thinnest = min(found, key=lambda feature: feature.gap)
+    first, second = thinnest.faces
+    more = f" ({len(found) - 1} more face pair(s) like it)" if len(found) > 1 else ""
+    needed = dataclasses.replace(parameters, max_size=thinnest.gap, min_size=None, facet_distance=None)
+    estimate = needed.estimated_tets(thinnest.area * thinnest.gap)
+    raise InvalidGeometryError(
+        f"Face{first} and Face{second} face each other {thinnest.gap:.3g} mm apart (a {thinnest.kind} "
+        f"{thinnest.gap:.3g} mm thick){more}, less than min_size = {parameters.min_size:g} mm, so the "
+        f"mesher cannot separate them. Resolving it needs min_size below {thinnest.gap:.3g} mm (with "
+        f"the default min_size, max_size below {50 * thinnest.gap:.3g} mm) and elements that small "
+        f"across the {thinnest.kind}: about {estimate:.2g} tetrahedra there (max_tets = {parameters.max_tets}); "
+        f"otherwise thicken or remove the {thinnest.kind} (e.g. Part > Defeaturing)"
+    )
+
+
+def _thin_features(inventory, solid, min_size):
+    number_of = {face.hashCode(): number for number, face in enumerate(inventory.faces, start=1)}
+    faces = [(number_of[face.hashCode()], face, {v.hashCode() for v in face.Vertexes})
+             for face in solid.Faces]
+    features = []
+    for (number_a, face_a, vertices_a), (number_b, face_b, vertices_b) in combinations(faces, 2):
+        if vertices_a & vertices_b or not _boxes_within(face_a, face_b, min_size):
+            continue
+        try:
+            gap, pairs, _ = face_a.distToShape(face_b)
+            # gap 0: the faces intersect, which the native PSC validation names.
+            if not 0.0 < gap < min_size:
+                continue
+            point_a, point_b = pairs[0]
+            normal_a, normal_b = _outward_normal(face_a, point_a), _outward_normal(face_b, point_b)
+        except Part.OCCError:
+            continue  # OCC cannot measure this pair; the mesher's own checks still apply
+        if normal_a.dot(normal_b) > _OPPOSITE_NORMALS_COSINE:
+            continue
+        features.append(_ThinFeature(
+            faces=(number_a, number_b), gap=gap,
+            # Seen from face a, a wall's other side lies behind its outward normal.
+            kind="wall" if (point_b - point_a).dot(normal_a) <= 0.0 else "slit",
+            area=min(face_a.Area, face_b.Area)))
+    return features
+
+
+def _boxes_within(face_a, face_b, distance):
+    box = face_a.BoundBox
+    box.enlarge(distance)
+    return box.intersect(face_b.BoundBox)
+
+
+def _outward_normal(face, point):
+    # Face.normalAt follows the face's orientation in the solid, so it points out of the material.
+    u, v = face.Surface.parameter(point)
+    return face.normalAt(u, v)
