@@ -10,6 +10,7 @@ from ..core.medit import read_mesh, write_mesh
 from ..core.native_runner import run_mesher
 from .inventory import take_inventory
 from .self_check import check_volume_mesh, small_feature_hint
+from .shape_checks import check_shape
 from .tessellation import tessellate
 from .volume_mesh import build_volume_mesh
 
@@ -23,6 +24,7 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     report = progress or (lambda *args: None)
     report("inventory", 0, 1, "reading the B-rep")
     inventory = take_inventory(shape)
+    check_shape(inventory, parameters)
     parameters.check_size_for(inventory.solids[0].Volume)
     report("tessellation", 0, 1, "tessellating faces and edges")
     surface = tessellate(inventory, parameters.max_size)
