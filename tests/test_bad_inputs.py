@@ -8,6 +8,7 @@ import Part
 
 import freecad_mesher
 from conftest import add_part
+from freecad_mesher.core.native_runner import EXECUTABLE_ENVIRONMENT_VARIABLE
 
 
 def closed_shell_not_solid():
@@ -39,12 +40,33 @@ def sliver_step():
     return Part.makeBox(10, 10, 10).fuse(Part.makeBox(5, 10, 10 + 1e-4)).removeSplitter()
 
 
+def flat_pyramid():
+    """A closed, valid shell whose apex lies in its base plane: a solid of zero volume."""
+    corners = [FreeCAD.Vector(x, y, 0) for x, y in ((0, 0), (10, 0), (10, 10), (0, 10))]
+    apex = FreeCAD.Vector(5, 5, 0)
+    base = Part.Face(Part.makePolygon(corners + corners[:1]))
+    sides = [Part.Face(Part.makePolygon([corners[i], corners[(i + 1) % 4], apex, corners[i]]))
+             for i in range(4)]
+    return Part.Solid(Part.Shell([base] + sides))
+
+
+def box_with_loose(extra):
+    return Part.makeCompound([Part.makeBox(10, 10, 10), extra])
+
+
 ERRORS = {
     "closed shell, not a solid": (closed_shell_not_solid, "a shell, not a solid"),
     "inverted solid": (inverted_solid, "inverted or flat"),
     "overlapping solids": (overlapping_solids, "holds 2 solids"),
     "self-intersecting solid": (self_intersecting_solid, r"self-intersection: .*Face\d+ intersects .*Face\d+"),
     "edges far shorter than the elements": (sliver_step, r"shorter than min_size = 0.04 mm: Edge\d+ \(0.0001 mm\)"),
+    "zero-volume solid": (flat_pyramid, "has volume 0: it is inverted or flat"),
+    "solid and a loose face": (lambda: box_with_loose(Part.makePlane(5, 5, FreeCAD.Vector(20, 0, 0))),
+                               "holds Face7 outside its solid"),
+    "solid and a loose edge": (lambda: box_with_loose(Part.makeLine((20, 0, 0), (25, 0, 0))),
+                               "holds Edge13 outside its solid"),
+    "solid and a loose vertex": (lambda: box_with_loose(Part.Vertex(20, 0, 0)),
+                                 "holds Vertex9 outside its solid"),
 }
 
 
@@ -70,3 +92,132 @@ def test_a_size_asking_for_billions_of_tets_is_refused_with_an_estimate(doc):
     part = add_part(doc, Part.makeBox(100, 100, 100), "Box")
     with pytest.raises(freecad_mesher.InvalidParameterError, match=r"would give about 1\.\d+e\+19 tetrahedra"):
         freecad_mesher.make_mesh(doc, part, max_size=1e-4)
+
+
+def box_with_pocket_behind_a_wall(thickness):
+    """10 mm cube with a 5 x 6 mm pocket open at the top, `thickness` from the x = 0 face."""
+    return Part.makeBox(10, 10, 10).cut(Part.makeBox(5, 6, 10, FreeCAD.Vector(thickness, 2, 2)))
+
+
+def box_with_slit(width):
+    return Part.makeBox(10, 10, 10).cut(Part.makeBox(width, 6, 10, FreeCAD.Vector(5, 2, 2)))
+
+
+THIN_FEATURES = {
+    # Without the check the 1e-3 wall ran the mesher for 114 s and then failed the self-check
+    # (429 of 2107 nodes of Face1 off the face); the check refuses it in 0.2 s.
+    "1e-3 mm wall": (box_with_pocket_behind_a_wall(1e-3), r"Face1 and Face10 face each other 0.001 mm "
+                     r"apart \(a wall 0.001 mm thick\), less than min_size = 0.04 mm.* min_size below "
+                     r"0.001 mm \(with the default min_size, max_size below 0.05 mm\)"),
+    "1e-3 mm slit": (box_with_slit(1e-3), r"Face\d+ and Face\d+ face each other 0.001 mm apart "
+                     r"\(a slit 0.001 mm thick\)"),
+    "5e-4 mm tube wall": (Part.makeCylinder(5.0005, 10).cut(Part.makeCylinder(5, 10)),
+                          r"face each other 0.0005 mm apart \(a wall"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(THIN_FEATURES))
+def test_features_thinner_than_min_size_are_refused_before_the_mesher_starts(doc, monkeypatch, case):
+    shape, message = THIN_FEATURES[case]
+    part = add_part(doc, shape, "Thin")
+    before = [o.Name for o in doc.Objects]
+    # Had the mesher been started, this would be a MesherExecutableError instead.
+    monkeypatch.setenv(EXECUTABLE_ENVIRONMENT_VARIABLE, "/nonexistent/fcm-tet")
+    with pytest.raises(freecad_mesher.InvalidGeometryError, match=message):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st")
+    assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_thin_wall_above_min_size_is_meshed(doc):
+    part = add_part(doc, box_with_pocket_behind_a_wall(0.5), "Wall")
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st")
+    assert mesh.FemMesh.VolumeCount > 100  # and the self-checks (volume, nodes on faces) passed
+
+
+def boundary_nodes_found_by_freecad(mesh, shape):
+    """(face name, nodes of its group, nodes getNodesByFace finds) for every face."""
+    femmesh = mesh.FemMesh
+    for group in femmesh.Groups:
+        if femmesh.getGroupElementType(group) == "Node":
+            name = femmesh.getGroupName(group)
+            yield name, set(femmesh.getGroupElements(group)), set(femmesh.getNodesByFace(shape.getElement(name)))
+
+
+def test_faces_with_a_large_tolerance_mesh_and_keep_every_boundary_node(doc):
+    shape = Part.makeBox(10, 10, 10).cut(Part.makeCylinder(2, 10, FreeCAD.Vector(5, 5, 0)))
+    shape.fixTolerance(1e-3)  # as an imported STEP file may carry
+    assert {face.Tolerance for face in shape.Faces} == {1e-3}
+    part = add_part(doc, shape, "Tolerant")
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="2nd")
+    for name, expected, found in boundary_nodes_found_by_freecad(mesh, part.Shape):
+        assert expected and expected <= found, f"{name}: {len(expected - found)} of {len(expected)} missed"
+
+
+# A diode package written by another CAD tool (shipped with FreeCAD): face tolerances 1e-7, edge and
+# vertex tolerances up to 4.4e-3.
+STEP_WITH_LOOSE_EDGE_TOLERANCES = "/usr/share/freecad/Mod/Idf/Idflibs/SMB_DO_214AA.stp"
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "snapping (app/snapping.py) leaves 4 nodes of Face22/24/26/28 about 1.5e-2 mm off their face "
+    "next to Edges 71/72/81/89 (tolerance 4.8e-4): the self-check refuses the mesh"))
+def test_a_step_file_with_loose_edge_tolerances_meshes_with_every_boundary_node_found(doc):
+    part = add_part(doc, Part.read(STEP_WITH_LOOSE_EDGE_TOLERANCES), "Diode")
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=1.5, element_order="1st")
+    for name, expected, found in boundary_nodes_found_by_freecad(mesh, part.Shape):
+        assert expected <= found, f"{name}: {len(expected - found)} of {len(expected)} missed"
+
+
+def step_file_with_a_gap(folder):
+    """The six faces of a box, the top one shrunk by 0.1 mm on every side, written without sewing
+    (as a tool that exports faces does) and read back."""
+    faces = Part.makeBox(10, 10, 10).Faces[:5] + [Part.makePlane(9.8, 9.8, FreeCAD.Vector(0.1, 0.1, 10))]
+    path = str(folder / "gap.step")
+    Part.makeCompound(faces).exportStep(path)
+    return Part.read(path)
+
+
+def test_a_step_file_with_a_gap_is_refused_and_the_document_kept(doc, tmp_path):
+    part = add_part(doc, step_file_with_a_gap(tmp_path), "Gap")
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(freecad_mesher.InvalidGeometryError, match=r"open shell \(6 face\(s\)\)"):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st")
+    assert [o.Name for o in doc.Objects] == before
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "take_inventory (app/inventory.py) says 'an open shell' without naming the free edges; "
+    "Shell.getFreeEdges() lists them"))
+def test_a_step_file_with_a_gap_names_the_free_edges(doc, tmp_path):
+    part = add_part(doc, step_file_with_a_gap(tmp_path), "Gap")
+    with pytest.raises(freecad_mesher.InvalidGeometryError, match=r"free edges?.*Edge\d+"):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st")
+
+
+OUT_OF_RANGE_CRITERIA = [
+    ("facet_radius_edge", 0.9, "facet_radius_edge must be at least 1.0, got 0.9"),
+    ("radius_edge_ratio", 0.99, "radius_edge_ratio must be at least 1.0, got 0.99"),
+    ("min_size", 3.0, r"min_size \(3\) must not exceed max_size \(2\)"),
+    ("facet_distance", 0.0, "facet_distance must be positive, got 0.0"),
+    ("facet_distance", -0.1, "facet_distance must be positive, got -0.1"),
+    ("seed", -1, "seed must be a non-negative integer, got -1"),
+    ("seed", 1.5, "seed must be a non-negative integer, got 1.5"),
+    ("seed", "7", "seed must be a non-negative integer, got '7'"),
+    ("max_tets", -5, "max_tets must be a non-negative integer, got -5"),
+    pytest.param("max_tets", 0, "max_tets must be", marks=pytest.mark.xfail(strict=True, reason=(
+        "core/parameters.py accepts max_tets = 0 (only 'non-negative'); the size check then refuses "
+        "every shape with 'more than max_tets = 0' instead of naming the bad value"))),
+    ("time_limit_s", 0, "time_limit_s must be positive, got 0"),
+    ("time_limit_s", -1.0, "time_limit_s must be positive, got -1.0"),
+    ("memory_limit_mb", 16, "memory_limit_mb must be an integer of at least 64, got 16"),
+    ("memory_limit_mb", 100.5, "memory_limit_mb must be an integer of at least 64, got 100.5"),
+]
+
+
+@pytest.mark.parametrize("name, value, message", OUT_OF_RANGE_CRITERIA)
+def test_criteria_out_of_range_are_named_by_make_mesh_and_the_document_kept(doc, name, value, message):
+    part = add_part(doc, Part.makeBox(10, 10, 10), "Box")
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(freecad_mesher.InvalidParameterError, match=message):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st", **{name: value})
+    assert [o.Name for o in doc.Objects] == before
