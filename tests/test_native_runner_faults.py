@@ -1,14 +1,22 @@
 """Faults of the mesher process are MeshingErrors with a message, never a hang or a crash here.
 
-The faulty executables are tiny shell scripts that answer --version like fcm-tet and then
-misbehave the way a real native crash or hang would.
+The first faulty executables are tiny shell scripts that answer --version like fcm-tet and then
+misbehave the way a real native crash or hang would; the last tests cancel and kill the real
+mesher on a real part.
 """
+import os
+import signal
 import time
 
 import pytest
 
+import Part
+
+import freecad_mesher
+from conftest import add_part
 from freecad_mesher.core.errors import (
-    MesherCrashedError, MesherExecutableError, MeshingCancelledError, MeshingLimitError)
+    InvalidGeometryError, MesherCrashedError, MesherExecutableError, MeshingCancelledError,
+    MeshingLimitError)
 from freecad_mesher.core.native_runner import find_executable, run_mesher
 
 
@@ -60,7 +68,6 @@ def test_cancel_kills_the_process_at_once(tmp_path):
 
 
 def test_exit_codes_map_to_the_side_at_fault(tmp_path):
-    from freecad_mesher.core.errors import InvalidGeometryError
     script = "echo 'ERROR invalid_input: Face3 and Face5 intersect' >&2; exit 2"
     with pytest.raises(InvalidGeometryError, match="^Face3 and Face5 intersect$"):
         run_mesher([], executable=fake_mesher(tmp_path, script))
@@ -69,3 +76,88 @@ def test_exit_codes_map_to_the_side_at_fault(tmp_path):
 def test_success_without_statistics_is_not_taken_for_a_mesh(tmp_path):
     with pytest.raises(MesherCrashedError, match="without reporting its statistics"):
         run_mesher([], executable=fake_mesher(tmp_path, "exit 0"))
+
+
+# The same faults with the real mesher on a real part, through the scripting API: the document
+# keeps what it had (no new object, or the previous mesh of a re-meshed object).
+
+def cylinder_part(doc):
+    return add_part(doc, Part.makeCylinder(3, 10), "Cylinder")
+
+
+def stop_at(phase, action):
+    """A progress callback that calls action() once, when the pipeline reports `phase`."""
+    def progress(reported_phase, done, total, text):
+        if reported_phase == phase and not progress.done:
+            progress.done = True
+            action()
+    progress.done = False
+    return progress
+
+
+def mesher_children():
+    """Process ids of the fcm-tet processes this test process started."""
+    children = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as stat:
+                    fields = stat.read().rsplit(")", 1)[1].split()
+                with open(f"/proc/{entry}/comm") as comm:
+                    name = comm.read().strip()
+            except OSError:
+                continue  # the process ended meanwhile
+            if int(fields[1]) == os.getpid() and name == "fcm-tet":
+                children.append(int(entry))
+    return children
+
+
+CANCEL_MOMENTS = [
+    "inventory",  # before the native mesher starts
+    "refine",  # the native mesher's Delaunay refinement
+    pytest.param("snapping", marks=pytest.mark.xfail(strict=True, reason=(
+        "app/pipeline.py polls should_cancel only while the native process runs, not during "
+        "snapping and curving after it; a cancel there is ignored and the mesh is stored"))),
+]
+
+
+@pytest.mark.parametrize("moment", CANCEL_MOMENTS)
+def test_cancel_at_any_moment_leaves_the_document_unchanged(doc, moment):
+    part = cylinder_part(doc)
+    before = [o.Name for o in doc.Objects]
+    cancelled = []
+    with pytest.raises(MeshingCancelledError, match="cancelled"):
+        freecad_mesher.make_mesh(doc, part, max_size=1.0, element_order="2nd",
+                                 progress=stop_at(moment, lambda: cancelled.append(True)),
+                                 should_cancel=lambda: bool(cancelled))
+    assert [o.Name for o in doc.Objects] == before
+
+
+def test_cancelled_remesh_keeps_the_previous_mesh(doc):
+    mesh = freecad_mesher.make_mesh(doc, cylinder_part(doc), max_size=2.0, element_order="1st")
+    previous = (mesh.FemMesh.NodeCount, mesh.FemMesh.VolumeCount, mesh.MeshStatistics)
+    mesh.MaxSize = 0.8
+    cancelled = []
+    with pytest.raises(MeshingCancelledError):
+        freecad_mesher.remesh(mesh, progress=stop_at("refine", lambda: cancelled.append(True)),
+                              should_cancel=lambda: bool(cancelled))
+    assert (mesh.FemMesh.NodeCount, mesh.FemMesh.VolumeCount, mesh.MeshStatistics) == previous
+
+
+@pytest.mark.parametrize("signal_name", ["SIGKILL", "SIGSEGV"])
+def test_the_real_mesher_killed_mid_run_is_a_clear_error_and_the_document_kept(doc, signal_name):
+    part = cylinder_part(doc)
+    before = [o.Name for o in doc.Objects]
+    killed = []
+
+    def kill_the_mesher():
+        for pid in mesher_children():
+            os.kill(pid, getattr(signal, signal_name))
+            killed.append(pid)
+
+    with pytest.raises(MesherCrashedError, match=rf"the mesher crashed \({signal_name}\); FreeCAD and "
+                                                 r"the document are unaffected"):
+        freecad_mesher.make_mesh(doc, part, max_size=1.0, element_order="1st",
+                                 progress=stop_at("refine", kill_the_mesher))
+    assert len(killed) == 1
+    assert [o.Name for o in doc.Objects] == before
