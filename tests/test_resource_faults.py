@@ -1,6 +1,8 @@
 """Resource faults with the real mesher: memory limit, full disk (simulated with RLIMIT_FSIZE,
-which fails writes exactly as a full disk would), each a clear MeshingLimitError or MeshingError;
-run in a child process so the limits never touch the test runner."""
+which fails writes as a full disk would, and a real one: a tiny tmpfs as TMPDIR, where writes
+fail with ENOSPC), each a clear MeshingLimitError or MeshingError; run in a child process so the
+limits never touch the test runner."""
+import os
 import subprocess
 import sys
 import textwrap
@@ -27,11 +29,11 @@ CHILD = textwrap.dedent("""
 """)
 
 
-def run_child(max_size, file_size_limit=0, **extra):
+def run_child(max_size, file_size_limit=0, environment=None, **extra):
     script = CHILD.format(tests=str(REPOSITORY / "tests"), file_size_limit=file_size_limit,
                           max_size=max_size, extra=extra)
     completed = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                               timeout=600)
+                               timeout=600, env={**os.environ, **(environment or {})})
     assert completed.returncode == 0, completed.stderr[-2000:]
     return completed.stdout
 
@@ -50,3 +52,32 @@ def test_a_full_disk_is_reported_and_the_document_is_kept(limit, message):
     out = run_child(1.0, file_size_limit=limit)
     assert message in out and "free disk space" in out
     assert "OBJECTS 1" in out
+
+
+@pytest.fixture
+def tiny_disk(tmp_path, request):
+    """A tmpfs of request.param bytes (root only: skipped where mounting is not allowed)."""
+    mount_point = tmp_path / "disk"
+    mount_point.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={request.param}", "tmpfs",
+                              str(mount_point)], capture_output=True, text=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.strip()}")
+    yield str(mount_point)
+    subprocess.run(["umount", str(mount_point)], check=True)
+
+
+# The cylinder's input.mesh is about 20 kB and its output.mesh about 260 kB at max_size 1.
+@pytest.mark.parametrize("tiny_disk, message", [
+    (8 * 1024, "RAISED MeshingError cannot write the mesher input in"),
+    pytest.param(64 * 1024, "RAISED MeshingLimitError the mesher could not write its output",
+                 marks=pytest.mark.xfail(strict=True, reason=(
+                     "on ENOSPC fcm-tet reports `ERROR file: error while writing '.../output.mesh'` "
+                     "with exit 3 (native/src/main.cpp, medit_io.cpp: no errno text), which "
+                     "core/native_runner.py raises as InvalidParameterError without the disk hint"))),
+], ids=["input file", "output file"], indirect=["tiny_disk"])
+def test_a_really_full_disk_is_reported_and_the_document_is_kept(tiny_disk, message):
+    out = run_child(1.0, environment={"TMPDIR": tiny_disk})
+    assert message in out and "free disk space" in out
+    assert "OBJECTS 1" in out
+    assert os.listdir(tiny_disk) == []  # the exchange folder is removed
