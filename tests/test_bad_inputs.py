@@ -172,8 +172,9 @@ STEP_WITH_LOOSE_EDGE_TOLERANCES = "/usr/share/freecad/Mod/Idf/Idflibs/SMB_DO_214
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "snapping (app/snapping.py) leaves 4 nodes of Face22/24/26/28 about 1.5e-2 mm off their face "
-    "next to Edges 71/72/81/89 (tolerance 4.8e-4): the self-check refuses the mesh"))
+    "4 nodes lie in facets of two faces (e.g. Face22 and Face23) without the tag of their common "
+    "edge (Edge81, tolerance 4.8e-4), so snapping puts them on one face, 1.5e-2 mm off the other; "
+    "the self-check then refuses the mesh (crease tagging: tessellation/native output)"))
 def test_a_step_file_with_loose_edge_tolerances_meshes_with_every_boundary_node_found(doc):
     part = add_part(doc, Part.read(STEP_WITH_LOOSE_EDGE_TOLERANCES), "Diode")
     mesh = freecad_mesher.make_mesh(doc, part, max_size=1.5, element_order="1st")
