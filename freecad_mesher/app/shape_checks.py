@@ -74,35 +74,40 @@ def _check_no_feature_thinner_than_min_size(inventory, parameters):
 
 def _thin_features(inventory, solid, min_size):
     number_of = {face.hashCode(): number for number, face in enumerate(inventory.faces, start=1)}
-    faces = [(number_of[face.hashCode()], face, {v.hashCode() for v in face.Vertexes})
-             for face in solid.Faces]
+    faces = [_FaceToCompare(number_of[face.hashCode()], face, min_size) for face in solid.Faces]
     features = []
-    for (number_a, face_a, vertices_a), (number_b, face_b, vertices_b) in combinations(faces, 2):
-        if vertices_a & vertices_b or not _boxes_within(face_a, face_b, min_size):
+    for a, b in combinations(faces, 2):
+        if a.vertices & b.vertices or not a.reach.intersect(b.box):
             continue
         try:
-            gap, pairs, _ = face_a.distToShape(face_b)
+            gap, pairs, _ = a.face.distToShape(b.face)
             # gap 0: the faces intersect, which the native PSC validation names.
             if not 0.0 < gap < min_size:
                 continue
             point_a, point_b = pairs[0]
-            normal_a, normal_b = _outward_normal(face_a, point_a), _outward_normal(face_b, point_b)
+            normal_a, normal_b = _outward_normal(a.face, point_a), _outward_normal(b.face, point_b)
         except Part.OCCError:
             continue  # OCC cannot measure this pair; the mesher's own checks still apply
         if normal_a.dot(normal_b) > _OPPOSITE_NORMALS_COSINE:
             continue
         features.append(_ThinFeature(
-            faces=(number_a, number_b), gap=gap,
+            faces=(a.number, b.number), gap=gap,
             # Seen from face a, a wall's other side lies behind its outward normal.
             kind="wall" if (point_b - point_a).dot(normal_a) <= 0.0 else "slit",
-            area=min(face_a.Area, face_b.Area)))
+            area=min(a.face.Area, b.face.Area)))
     return features
 
 
-def _boxes_within(face_a, face_b, distance):
-    box = face_a.BoundBox
-    box.enlarge(distance)
-    return box.intersect(face_b.BoundBox)
+class _FaceToCompare:
+    """What the pair loop needs of a face, computed once (BoundBox is rebuilt on every access)."""
+
+    def __init__(self, number, face, min_size):
+        self.number = number
+        self.face = face
+        self.vertices = {vertex.hashCode() for vertex in face.Vertexes}
+        self.box = face.BoundBox
+        self.reach = face.BoundBox
+        self.reach.enlarge(min_size)
 
 
 def _outward_normal(face, point):
