@@ -235,3 +235,18 @@ def test_criteria_out_of_range_are_named_by_make_mesh_and_the_document_kept(doc,
     with pytest.raises(freecad_mesher.InvalidParameterError, match=message):
         freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st", **{name: value})
     assert [o.Name for o in doc.Objects] == before
+
+
+@pytest.mark.parametrize("max_size, message", [
+    (0.0, "max_size must be positive, got 0.0"),
+    (float("inf"), "max_size must be finite, got inf"),
+    ("0 mm", "max_size must be positive"),
+    (1.7e-8, r"max_size 1.7e-08 on a volume of 1000 would give about 2.59e\+27 tetrahedra, more than "
+             r"max_tets = 5000000; choose a larger max_size or raise max_tets"),  # 1e-9 of the part
+])
+def test_max_size_out_of_range_is_named_by_make_mesh_and_the_document_kept(doc, max_size, message):
+    part = add_part(doc, Part.makeBox(10, 10, 10), "Box")
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(freecad_mesher.InvalidParameterError, match=message):
+        freecad_mesher.make_mesh(doc, part, max_size=max_size)
+    assert [o.Name for o in doc.Objects] == before
