@@ -161,3 +161,12 @@ def test_the_real_mesher_killed_mid_run_is_a_clear_error_and_the_document_kept(d
                                  progress=stop_at("refine", kill_the_mesher))
     assert len(killed) == 1
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_the_time_limit_stops_the_real_mesher_and_the_document_is_kept(doc):
+    part = cylinder_part(doc)
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(MeshingLimitError, match="did not finish within time_limit_s = 1 s"):
+        freecad_mesher.make_mesh(doc, part, max_size=0.2, element_order="1st", time_limit_s=1)
+    assert [o.Name for o in doc.Objects] == before
+    assert mesher_children() == []  # killed, not left running
