@@ -34,27 +34,24 @@ class FemMesherWorkbench(Workbench):  # noqa: F821  (Workbench is provided by Fr
 
 
 class FemMesherFemManipulator:
-    """FreeCAD 1.0+: our commands in the FEM workbench's Mesh menu and toolbar, next to Gmsh's
-    and Netgen's. Entries naming FEM's commands change nothing in other workbenches."""
+    """FreeCAD 1.0+: a "FEM Mesher" submenu in the FEM workbench's Mesh menu, after Gmsh's entry
+    (the command group FemMesher_Commands, a drop-down of all our commands). Entries naming FEM's
+    commands change nothing in other workbenches."""
 
     # Mirrors freecad_mesher.gui.COMMANDS (the GUI test checks it): naming them here spares
     # importing the package at startup.
-    COMMANDS = ("FemMesher_MeshInterleaved", "FemMesher_QualityReport", "FemMesher_ClearMesh")
+    COMMANDS = ("FemMesher_MeshInterleaved", "FemMesher_MeshAnisotropic", "FemMesher_MeshRegion",
+                "FemMesher_MeshGroup", "FemMesher_QualityReport", "FemMesher_ClearMesh")
+    COMMAND_GROUP = "FemMesher_Commands"
     ANCHOR = "FEM_MeshGmshFromShape"
+    TOOLBAR = "Custom_FemMesher"
 
     def modifyMenuBar(self):
-        if not self.commands_ready():
-            return []
-        first, *others = self.COMMANDS
-        return [{"insert": first, "menuItem": self.ANCHOR, "after": ""}] + [
-            {"append": name, "menuItem": self.ANCHOR} for name in others]
+        return self.menu_entries() if self.commands_ready() else []
 
-    def modifyToolBars(self):
-        if not self.commands_ready():
-            return []
-        first, *others = self.COMMANDS
-        return [{"insert": first, "toolItem": self.ANCHOR}] + [
-            {"append": name, "toolBar": "Mesh"} for name in others]
+    @classmethod
+    def menu_entries(cls):
+        return [{"insert": cls.COMMAND_GROUP, "menuItem": cls.ANCHOR, "after": ""}]
 
     @staticmethod
     def commands_ready():
@@ -71,6 +68,18 @@ class FemMesherFemManipulator:
             FreeCAD.Console.PrintWarning(f"FEM Mesher: not added to the FEM workbench: {error}\n")
             return False
 
+    @classmethod
+    def add_fem_toolbar(cls, fem_toolbars):
+        """Our toolbar in the FEM workbench, in 0.20 and 1.x: a workbench's user toolbar (what
+        Tools > Customize > Toolbars stores) names, for each command, the module to import for it.
+        Made afresh, so that it lists the commands of this version in their order."""
+        fem_toolbars.RemGroup(cls.TOOLBAR)
+        toolbar = fem_toolbars.GetGroup(cls.TOOLBAR)
+        toolbar.SetString("Name", "FEM Mesher")
+        toolbar.SetBool("Active", True)
+        for command in cls.COMMANDS:
+            toolbar.SetString(command, "freecad_mesher.gui.register")
+
 
 _spec = importlib.util.find_spec("freecad_mesher")
 _resources = os.path.join(os.path.dirname(os.path.dirname(_spec.origin)), "resources")
@@ -79,21 +88,15 @@ Gui.addWorkbench(FemMesherWorkbench())  # noqa: F821  (Gui is provided by FreeCA
 Gui.addPreferencePage(os.path.join(_resources, "ui", "preferences.ui"), "FEM")  # noqa: F821
 
 # Our commands in the FEM workbench too, unless the preference (freecad_mesher.app.preferences,
-# AddToFemWorkbench) says no. 1.0+ has workbench manipulators. 0.20 only has a workbench's user
-# toolbars (what Tools > Customize > Toolbars stores), each naming the module to import for its
-# commands; a menu entry is not possible there.
+# AddToFemWorkbench) says no: our toolbar there in every version; the submenu under FEM's Mesh
+# menu where workbench manipulators exist (1.0+); 0.20 cannot add to another workbench's menus,
+# so there our own workbench's menu is the place.
 _wanted = FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Mod/FemMesher").GetBool(
     "AddToFemWorkbench", True)
 _fem_toolbars = FreeCAD.ParamGet("User parameter:BaseApp/Workbench/FemWorkbench/Toolbar")
-if hasattr(Gui, "addWorkbenchManipulator"):  # noqa: F821  (FreeCAD 1.0+)
-    _fem_toolbars.RemGroup("Custom_FemMesher")  # left by 0.20 in a shared user.cfg
-    if _wanted:
-        Gui.addWorkbenchManipulator(FemMesherFemManipulator())  # noqa: F821
-elif _wanted:
-    _toolbar = _fem_toolbars.GetGroup("Custom_FemMesher")
-    _toolbar.SetString("Name", "FEM Mesher")
-    _toolbar.SetBool("Active", True)
-    for _command in FemMesherFemManipulator.COMMANDS:
-        _toolbar.SetString(_command, "freecad_mesher.gui.register")
+if not _wanted:
+    _fem_toolbars.RemGroup(FemMesherFemManipulator.TOOLBAR)
 else:
-    _fem_toolbars.RemGroup("Custom_FemMesher")
+    FemMesherFemManipulator.add_fem_toolbar(_fem_toolbars)
+    if hasattr(Gui, "addWorkbenchManipulator"):  # noqa: F821  (FreeCAD 1.0+)
+        Gui.addWorkbenchManipulator(FemMesherFemManipulator())  # noqa: F821

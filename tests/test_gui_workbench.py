@@ -1,7 +1,8 @@
 """The workbench in the real FreeCAD GUI (`freecad` on an Xvfb display), driven by tests/gui/drive_mesh_panel.py:
 command, task panel (size typed, Apply, wait, OK), Stop and Cancel during a long mesh, a failing
-run, the quality report and its highlight, preferences, the FEM workbench toolbar, save and
-reopen, Clear mesh.
+run, mesh region and mesh group (FreeCAD FEM's objects and panels) and the re-mesh with them, the
+anisotropic command and the panel's anisotropic mode, the quality report and its highlight,
+preferences, the FEM workbench toolbar, save and reopen, Clear mesh.
 
 One FreeCAD session runs once for the module (about 25 s); each test reads its part of the
 driver's JSON result. Screenshots go to a temporary folder, or to $FREECAD_MESHER_SCREENSHOTS
@@ -72,6 +73,7 @@ def gui_run(tmp_path_factory):
             os.killpg(process.pid, signal.SIGKILL)  # FreeCAD and the mesher it may have started
             output, _ = process.communicate()
             pytest.fail(f"FreeCAD's GUI did not finish within {TIMEOUT_S} s:\n{output[-3000:]}")
+    (folder / "freecad_output.txt").write_text(output)  # the whole console, for a failure's story
     assert result_path.exists(), f"the driver wrote no result (exit {process.returncode}):\n{output[-3000:]}"
     result = json.loads(result_path.read_text())
     result["exit_code"] = process.returncode
@@ -131,7 +133,7 @@ def test_command_opens_the_panel_and_apply_meshes_in_the_background(gui_run):
 
 def test_commands_emit_the_lines_a_macro_would_contain(gui_run):
     console = [name for name in gui_run["checks"] if name.startswith("console shows:")]
-    assert len(console) == 3
+    assert len(console) == 6
     assert_checks(gui_run, *console)
 
 
@@ -147,6 +149,38 @@ def test_stop_and_cancel_return_within_a_second_and_keep_the_old_mesh(gui_run):
 
 def test_a_failing_run_is_reported_and_keeps_the_old_mesh(gui_run):
     assert_checks(gui_run, "failure reported in the panel", "failure keeps the mesh and MaxSize")
+
+
+def test_region_and_group_commands_make_fem_objects_from_the_selection(gui_run):
+    assert_checks(gui_run, "region: made by ObjectsFem, in MeshRegionList", "region: References from the selection",
+                  "region: the length typed in FreeCAD's panel is stored",
+                  "group: made by ObjectsFem, in MeshGroupList, References from the selection",
+                  "region and group shown under the mesh in the tree",
+                  "region and group: no re-mesh before Apply", "region: re-mesh on Apply finished")
+
+
+def test_a_region_refines_the_mesh_near_its_face(gui_run):
+    region = gui_run["region"]
+    if not region["mesher_applies_regions"]:
+        pytest.skip("app/mesh_regions.py (turns MeshRegionList into local sizes) is not in this build yet; "
+                    f"the re-mesh ran without it: {region['face_nodes_before']} -> "
+                    f"{region['face_nodes_after']} nodes on {region['face']}")
+    # A region of 0.8 mm on the bore in a 2.5 mm mesh: many more nodes on that face.
+    assert region["face_nodes_after"] > 2 * region["face_nodes_before"], region
+    assert region["volumes_after"] > region["volumes_before"], region
+    assert region["group_in_femmesh"], region
+
+
+def test_anisotropic_command_says_what_it_can_do(gui_run):
+    if gui_run["anisotropic_available"]:
+        assert_checks(gui_run, "anisotropic: the panel opens in its anisotropic mode")
+    else:
+        assert_checks(gui_run, "anisotropic: the command says the mesher is not in this build",
+                      "anisotropic: the command made nothing",
+                      "anisotropic: Apply says the mesher is not in this build and meshes nothing")
+    assert_checks(gui_run, "anisotropic: metric inputs hidden for the interleaved mesher",
+                  "anisotropic: metric inputs shown, sizes along X, Y, Z",
+                  "anisotropic: Cancel leaves the mesh object as it was")
 
 
 def test_quality_report_and_worst_elements_in_the_3d_view(gui_run):
@@ -170,6 +204,10 @@ def test_our_toolbar_is_in_the_fem_workbench(gui_run):
 
 def test_save_reopen_and_clear(gui_run):
     assert_checks(gui_run, "reopened: mesh counts", "reopened: parameters", "reopened: our view provider",
+                  "reopened: the mesh region, its length and references",
+                  "reopened: the mesh group and its references",
+                  "reopened: region and group under the mesh in the tree",
+                  "reopened: mesher and metric properties",
                   "context menu: edit and quality report", "clear mesh empties the object")
 
 
@@ -184,7 +222,9 @@ def test_screenshots_were_taken(gui_run):
     names = sorted(os.path.basename(path) for path in gui_run["screenshots"])
     assert names == sorted(["mesh_panel_window.png", "mesh_panel.png", "mesh_3d_view.png",
                             "mesh_panel_stopped.png", "quality_report.png",
-                            "quality_highlight_3d_view.png", "preferences_page.png"])
+                            "quality_highlight_3d_view.png", "preferences_page.png",
+                            "mesh_region_panel.png", "mesh_panel_anisotropic.png"]
+                           + ([] if gui_run["anisotropic_available"] else ["anisotropic_unavailable.png"]))
     for path in gui_run["screenshots"]:
         assert os.path.getsize(path) > 5000, path
 

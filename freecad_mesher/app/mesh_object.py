@@ -2,13 +2,33 @@
 
 It re-meshes only when asked (make_mesh, remesh, the task panel's Apply), as FreeCAD's own mesh
 objects do; a recompute never starts the mesher.
+
+Besides the interleaved mesher's parameters it carries what FreeCAD FEM's Gmsh object carries and
+users know from it: `MeshRegionList` (ObjectsFem.makeMeshRegion objects: a local size on faces,
+edges, vertices or solids) and `MeshGroupList` (ObjectsFem.makeMeshGroup objects: named sets of
+faces or solids). Both makeMeshRegion and makeMeshGroup, in 0.20 as in 1.0 and 1.1, append to
+exactly these App::PropertyLinkList properties of the base mesh, so they accept our object.
+
+The anisotropic mesher reads `Algorithm` and the metric: `MetricSource` chooses one of
+- "Constant sizes": `MetricSizes` (h_x, h_y, h_z in mm along the part's X, Y, Z axes), the metric
+  M = diag(1/h_x^2, 1/h_y^2, 1/h_z^2) in mm^-2; a rotated constant metric is given as a .sol file;
+- "MEDIT .sol file": `MetricFile`, a .sol with its background .mesh beside it (same stem);
+- "CalculiX result": `MetricResult`, a FEM result object of the analysis.
+metric_argument(obj) turns them into the `metric=` argument of make_mesh/make_mesh_object.
 """
+import os
+
 import FreeCAD
+
+from ..core.errors import InvalidParameterError
 
 MESH_OBJECT_TYPE = "FemMesher::InterleavedMesh"
 # FreeCAD 1.0 has a mesh base type with a built-in `Shape` link; 0.20 gets our own property.
 _SHAPE_BASE_TYPE = "Fem::FemMeshShapeBaseObjectPython"
 _PLAIN_MESH_TYPE = "Fem::FemMeshObjectPython"
+
+ALGORITHMS = ("Interleaved", "Anisotropic")
+METRIC_SOURCES = ("Constant sizes", "MEDIT .sol file", "CalculiX result")
 
 # The GUI layer registers its view provider here (app never imports the GUI).
 _view_provider_factory = None
@@ -64,13 +84,32 @@ class InterleavedMeshProxy(StatelessProxy):
         add("App::PropertyFloat", "RadiusEdgeRatio", "Mesher",
             "Tetrahedron circumradius over shortest edge, at least 1", 2.0)
         add("App::PropertyInteger", "Seed", "Mesher", "Seed of every random choice (same seed, same mesh)", 0)
-        if "ElementOrder" not in obj.PropertiesList:
-            obj.addProperty("App::PropertyEnumeration", "ElementOrder", "Mesher",
-                            "1st: tet4, 2nd: tet10 with mid-nodes on the CAD")
-            obj.ElementOrder = ["1st", "2nd"]
-            obj.ElementOrder = "2nd"
+
+        def add_choice(name, group, tooltip, choices, value=None):
+            if name not in obj.PropertiesList:
+                obj.addProperty("App::PropertyEnumeration", name, group, tooltip)
+                setattr(obj, name, list(choices))
+                setattr(obj, name, value or choices[0])
+
+        add_choice("ElementOrder", "Mesher", "1st: tet4, 2nd: tet10 with mid-nodes on the CAD",
+                   ("1st", "2nd"), "2nd")
         add("App::PropertyString", "MeshStatistics", "Mesher", "Quality of the last mesh (JSON)", "")
         obj.setEditorMode("MeshStatistics", 1)
+        add("App::PropertyLinkList", "MeshRegionList", "Base",
+            "Mesh regions of the mesh (local element sizes; ObjectsFem.makeMeshRegion)", [])
+        add("App::PropertyLinkList", "MeshGroupList", "Base",
+            "Mesh groups of the mesh (named sets written into the FemMesh; ObjectsFem.makeMeshGroup)", [])
+        add_choice("Algorithm", "Mesher",
+                   "Interleaved: isotropic Delaunay refinement + optimisation. Anisotropic: star sets "
+                   "in the metric below", ALGORITHMS)
+        add_choice("MetricSource", "Anisotropic metric", "Where the anisotropic mesher's metric comes from",
+                   METRIC_SOURCES)
+        add("App::PropertyVector", "MetricSizes", "Anisotropic metric",
+            "Constant metric: wanted edge lengths (mm) along X, Y and Z", FreeCAD.Vector(0, 0, 0))
+        add("App::PropertyFile", "MetricFile", "Anisotropic metric",
+            "MEDIT .sol metric file; its background mesh is the .mesh file of the same name beside it", "")
+        add("App::PropertyLink", "MetricResult", "Anisotropic metric",
+            "FEM result object (CalculiX) the metric is derived from", None)
 
     def execute(self, obj):
         pass  # meshing runs on explicit request only
@@ -90,3 +129,32 @@ def create_mesh_object(doc, name="FEMMeshInterleaved"):
 
 def is_interleaved_mesh(obj):
     return getattr(getattr(obj, "Proxy", None), "Type", None) == MESH_OBJECT_TYPE
+
+
+def metric_argument(obj):
+    """The `metric=` argument the object's metric properties describe (see metric_from)."""
+    return metric_from(obj.Label, obj.MetricSource, tuple(obj.MetricSizes), obj.MetricFile, obj.MetricResult)
+
+
+def metric_from(label, source, sizes, path, result):
+    """The `metric=` argument of one of METRIC_SOURCES, checked: a 3x3 tensor (nested lists,
+    mm^-2) from three sizes in mm, the path of a .sol file, or the FEM result object."""
+    if source == "Constant sizes":
+        if not all(size > 0 for size in sizes):
+            raise InvalidParameterError(
+                f"{label}: MetricSizes must be three positive lengths (mm along X, Y, Z), got "
+                f"({', '.join(f'{size:g}' for size in sizes)})")
+        return sizes_to_tensor(sizes)
+    if source == "MEDIT .sol file":
+        if not path or not os.path.isfile(path):
+            raise InvalidParameterError(f"{label}: MetricFile {path!r} is not a file: choose a MEDIT .sol file")
+        return path
+    if result is None:
+        raise InvalidParameterError(f"{label}: MetricResult is empty: choose the CalculiX result "
+                                    f"the metric is derived from")
+    return result
+
+
+def sizes_to_tensor(sizes):
+    """Metric tensor (mm^-2) whose unit edges are `sizes` (mm) long along X, Y and Z."""
+    return [[1.0 / sizes[row] ** 2 if row == column else 0.0 for column in range(3)] for row in range(3)]

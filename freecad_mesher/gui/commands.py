@@ -2,10 +2,13 @@
 shows how to script what the user just did (FreeCAD FEM's own pattern)."""
 import FreeCAD
 import FreeCADGui
+from PySide import QtGui
 
 from ..app import mesh_object, preferences
-from . import view_provider
+from . import anisotropic, view_provider
+from .region_commands import MeshGroupCommand, MeshRegionCommand
 from .resources import icon
+from .selection import active_analysis, single_selection
 
 
 class MeshInterleavedCommand:
@@ -21,31 +24,66 @@ class MeshInterleavedCommand:
         }
 
     def IsActive(self):
-        selected = _single_selection()
+        selected = single_selection()
         if selected is None or FreeCADGui.Control.activeDialog():
             return False
         return mesh_object.is_interleaved_mesh(selected) or _has_solid(selected)
 
     def Activated(self):
-        selected = _single_selection()
+        selected = single_selection()
         if mesh_object.is_interleaved_mesh(selected):
             FreeCADGui.doCommand(f"Gui.ActiveDocument.setEdit({selected.Name!r})")
             return
-        document = selected.Document
-        analysis = _active_analysis(document)
-        FreeCADGui.addModule("freecad_mesher")
-        FreeCADGui.doCommand(
-            f"mesh = freecad_mesher.make_mesh_object(App.ActiveDocument, App.ActiveDocument.{selected.Name}, "
-            f"max_size='{preferences.default_max_size(selected.Shape):g} mm', "
-            f"element_order={preferences.default_element_order()!r})")
-        if analysis is not None:
-            _emit_analysis_membership(analysis)
-        FreeCADGui.doCommand("App.ActiveDocument.recompute()")
-        created = document.ActiveObject
-        if created is not None and isinstance(getattr(created.ViewObject, "Proxy", None),
-                                              view_provider.ViewProviderInterleavedMesh):
-            created.ViewObject.Proxy.created_by_command = True
-        FreeCADGui.doCommand("Gui.ActiveDocument.setEdit(mesh.Name)")
+        _emit_new_mesh(selected)
+
+
+class MeshAnisotropicCommand(MeshInterleavedCommand):
+    """New mesh object meshed by the anisotropic star-set mesher; its panel shows the metric."""
+
+    def GetResources(self):
+        return {
+            "Pixmap": icon("mesh_anisotropic.svg"),
+            "MenuText": "Mesh anisotropically",
+            "ToolTip": ("Tetrahedra stretched along a metric (constant sizes along X, Y, Z, a MEDIT "
+                        ".sol file, or from the analysis's CalculiX result) for the selected solid; "
+                        "opens the mesh panel in its anisotropic mode"),
+        }
+
+    def Activated(self):
+        if not anisotropic.anisotropic_mesher_available():
+            FreeCAD.Console.PrintError(f"Mesh anisotropically: {anisotropic.UNAVAILABLE_MESSAGE}\n")
+            QtGui.QMessageBox.warning(FreeCADGui.getMainWindow(), "Mesh anisotropically",
+                                      anisotropic.UNAVAILABLE_MESSAGE)
+            return
+        selected = single_selection()
+        if mesh_object.is_interleaved_mesh(selected):
+            FreeCADGui.doCommand(f"App.ActiveDocument.{selected.Name}.Algorithm = 'Anisotropic'")
+            FreeCADGui.doCommand(f"Gui.ActiveDocument.setEdit({selected.Name!r})")
+            return
+        # A first metric: isotropic at the default size; the panel then stretches it.
+        size = preferences.default_max_size(selected.Shape)
+        _emit_new_mesh(selected, f", algorithm='anisotropic', "
+                                 f"metric={mesh_object.sizes_to_tensor((size, size, size))!r}")
+
+
+def _emit_new_mesh(selected, extra_arguments=""):
+    """The lines that make a mesh object of `selected`, put it in the active analysis and open its
+    panel (with Cancel removing it again while it holds no mesh)."""
+    document = selected.Document
+    analysis = active_analysis(document)
+    FreeCADGui.addModule("freecad_mesher")
+    FreeCADGui.doCommand(
+        f"mesh = freecad_mesher.make_mesh_object(App.ActiveDocument, App.ActiveDocument.{selected.Name}, "
+        f"max_size='{preferences.default_max_size(selected.Shape):g} mm', "
+        f"element_order={preferences.default_element_order()!r}{extra_arguments})")
+    if analysis is not None:
+        _emit_analysis_membership(analysis)
+    FreeCADGui.doCommand("App.ActiveDocument.recompute()")
+    created = document.ActiveObject
+    if created is not None and isinstance(getattr(created.ViewObject, "Proxy", None),
+                                          view_provider.ViewProviderInterleavedMesh):
+        created.ViewObject.Proxy.created_by_command = True
+    FreeCADGui.doCommand("Gui.ActiveDocument.setEdit(mesh.Name)")
 
 
 class QualityReportCommand:
@@ -58,12 +96,12 @@ class QualityReportCommand:
         }
 
     def IsActive(self):
-        selected = _single_selection()
+        selected = single_selection()
         return (selected is not None and selected.isDerivedFrom("Fem::FemMeshObject")
                 and selected.FemMesh.VolumeCount > 0)
 
     def Activated(self):
-        selected = _single_selection()
+        selected = single_selection()
         FreeCADGui.addModule("freecad_mesher.gui.quality_dialog")
         FreeCADGui.addModule("freecad_mesher")
         FreeCADGui.doCommand(f"print(freecad_mesher.quality_of(App.ActiveDocument.{selected.Name}).summary())")
@@ -81,35 +119,21 @@ class ClearMeshCommand:
         }
 
     def IsActive(self):
-        selected = _single_selection()
+        selected = single_selection()
         return (selected is not None and mesh_object.is_interleaved_mesh(selected)
                 and selected.FemMesh.NodeCount > 0 and not FreeCADGui.Control.activeDialog())
 
     def Activated(self):
-        target = f"App.ActiveDocument.{_single_selection().Name}"
+        target = f"App.ActiveDocument.{single_selection().Name}"
         FreeCADGui.addModule("Fem")
         FreeCADGui.doCommand(f"{target}.FemMesh = Fem.FemMesh()")
         FreeCADGui.doCommand(f"{target}.MeshStatistics = ''")
         FreeCADGui.doCommand("App.ActiveDocument.recompute()")
 
 
-def _single_selection():
-    selection = FreeCADGui.Selection.getSelection()
-    return selection[0] if len(selection) == 1 else None
-
-
 def _has_solid(obj):
     shape = getattr(obj, "Shape", None)
     return hasattr(shape, "Solids") and bool(shape.Solids)
-
-
-def _active_analysis(document):
-    try:
-        import FemGui
-        analysis = FemGui.getActiveAnalysis()
-    except (ImportError, AttributeError):
-        return None
-    return analysis if analysis is not None and analysis.Document == document else None
 
 
 def _emit_analysis_membership(analysis):
@@ -123,12 +147,33 @@ def _emit_analysis_membership(analysis):
             f"and stay in the document\n")
 
 
-COMMANDS = ["FemMesher_MeshInterleaved", "FemMesher_QualityReport", "FemMesher_ClearMesh"]
+COMMANDS = ["FemMesher_MeshInterleaved", "FemMesher_MeshAnisotropic", "FemMesher_MeshRegion",
+            "FemMesher_MeshGroup", "FemMesher_QualityReport", "FemMesher_ClearMesh"]
 _COMMAND_CLASSES = {
     "FemMesher_MeshInterleaved": MeshInterleavedCommand,
+    "FemMesher_MeshAnisotropic": MeshAnisotropicCommand,
+    "FemMesher_MeshRegion": MeshRegionCommand,
+    "FemMesher_MeshGroup": MeshGroupCommand,
     "FemMesher_QualityReport": QualityReportCommand,
     "FemMesher_ClearMesh": ClearMeshCommand,
 }
+# One entry standing for all of them: a submenu in FEM's Mesh menu, a drop-down in its toolbar.
+COMMAND_GROUP = "FemMesher_Commands"
+
+
+class CommandGroup:
+    def GetCommands(self):
+        return tuple(COMMANDS)
+
+    def GetDefaultCommand(self):
+        return 0
+
+    def GetResources(self):
+        return {"Pixmap": icon("workbench.svg"), "MenuText": "FEM Mesher",
+                "ToolTip": "Tetrahedral meshes of the FEM Mesher add-on", "DropDownMenu": True}
+
+    def IsActive(self):
+        return FreeCAD.ActiveDocument is not None
 
 
 def register_commands():
@@ -137,3 +182,5 @@ def register_commands():
     for name in COMMANDS:
         if name not in known:
             FreeCADGui.addCommand(name, _COMMAND_CLASSES[name]())
+    if COMMAND_GROUP not in known:
+        FreeCADGui.addCommand(COMMAND_GROUP, CommandGroup())

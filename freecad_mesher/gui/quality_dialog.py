@@ -1,11 +1,12 @@
 """The "Mesh quality report" window: the numbers, the dihedral-angle histogram, and a button
 that highlights the worst tetrahedra in the 3D view. Works on any FEM mesh object with
-tetrahedra, so a Gmsh or Netgen mesh of the same part can be compared."""
+tetrahedra, so a Gmsh or Netgen mesh of the same part can be compared; an anisotropic mesh adds
+its measures in the metric (edge lengths in [0.71, 1.41], quality in the metric)."""
 import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from . import mesh_quality
+from . import anisotropic, mesh_quality
 from .histogram import histogram_pixmap
 from .resources import icon
 
@@ -80,7 +81,8 @@ class QualityDialog(QtGui.QDialog):
             return
         self.highlight_button.setEnabled(self.obj.ViewObject is not None)
         report = self.quality.report
-        lines = mesh_quality.report_lines(report)
+        # Measures in the metric (an anisotropic mesh's statistics hold them) after the angles.
+        lines = mesh_quality.report_lines(report) + anisotropic.metric_measures(self.obj)
         for label, value in lines:
             value_label = QtGui.QLabel(value)
             value_label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)

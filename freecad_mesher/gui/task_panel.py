@@ -5,6 +5,10 @@ them), then meshes in a worker thread (MeshingJob); a QTimer polls it, feeds the
 the elapsed time and the log, and stores the mesh in the main thread when it is done. Stop (and
 Cancel while meshing) kills the mesher at once and leaves the previous mesh and parameters as they
 were. The object re-meshes on Apply only, never on recompute or OK, like FreeCAD's own meshes.
+
+The same panel serves the anisotropic mesher: its "Mesher" choice shows the metric group (constant
+sizes, a MEDIT .sol file or a CalculiX result); while this build lacks the anisotropic mesher,
+Apply says so and meshes nothing.
 """
 import json
 
@@ -12,14 +16,14 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from ..app import api, preferences
+from ..app import api, mesh_object, preferences
 from ..core.errors import InvalidParameterError, MeshingCancelledError, MeshingError
 from ..core.parameters import MeshParameters
 from ..core.quality import QualityReport
-from . import mesh_quality
+from . import anisotropic, mesh_quality
 from .histogram import histogram_pixmap
 from .meshing_job import MeshingJob
-from .resources import icon, ui_file
+from .resources import icon, load_form
 
 POLL_MS = 100
 # Progress lines of one phase are logged at most this often (the bar shows every one).
@@ -27,8 +31,9 @@ _LOG_INTERVAL_S = 0.5
 _LOG_LINES = 2000
 _ERROR_COLOR = "#b00020"
 
-# Properties the panel edits: (property, widget, kind).
+# Properties the panel edits: (property, widget, kind); a "vector" has widgets <widget>_x, _y, _z.
 _FIELDS = (
+    ("Algorithm", "algorithm", "choice"),
     ("MaxSize", "max_size", "length"),
     ("MinSize", "min_size", "length"),
     ("FacetDistance", "facet_distance", "length"),
@@ -36,7 +41,18 @@ _FIELDS = (
     ("RadiusEdgeRatio", "radius_edge_ratio", "float"),
     ("ElementOrder", "element_order", "choice"),
     ("Seed", "seed", "int"),
+    ("MetricSource", "metric_source", "choice"),
+    ("MetricSizes", "metric_size", "vector"),
+    ("MetricFile", "metric_file", "text"),
+    ("MetricResult", "metric_result", "link"),
 )
+# The metric widgets each source needs (each <widget>_label follows its widget).
+_METRIC_WIDGETS = {
+    "Constant sizes": ("metric_size_x", "metric_size_y", "metric_size_z"),
+    "MEDIT .sol file": ("metric_file", "metric_file_button"),
+    "CalculiX result": ("metric_result",),
+}
+_AXES = ("x", "y", "z")
 
 
 class MeshTaskPanel:
@@ -48,7 +64,7 @@ class MeshTaskPanel:
         self._saved_properties = None
         self._last_logged = {}
         self.quality = None
-        self.form = FreeCADGui.PySideUic.loadUi(ui_file("mesh_interleaved.ui"))
+        self.form = load_form("mesh_interleaved.ui")
         self.form.setWindowIcon(QtGui.QIcon(icon("mesh_interleaved.svg")))
         self.form.log.setMaximumBlockCount(_LOG_LINES)
         self.form.stop_button.clicked.connect(self.stop)
@@ -59,7 +75,12 @@ class MeshTaskPanel:
         self.timer.timeout.connect(self.poll)
         shape = getattr(mesh_obj, "Shape", None)
         self.form.part_label.setText(f"Part: {shape.Label if shape is not None else '(none)'}")
+        self.form.algorithm.currentIndexChanged.connect(self.show_mode)
+        self.form.metric_source.currentIndexChanged.connect(self.show_mode)
+        self.form.metric_file_button.clicked.connect(self.choose_metric_file)
+        self.fill_results()
         self.load_properties()
+        self.show_mode()
         self.show_result()
 
     # -- the task dialog protocol ---------------------------------------------------------
@@ -111,28 +132,46 @@ class MeshTaskPanel:
     # -- parameters ------------------------------------------------------------------------
     def load_properties(self):
         for prop, widget_name, kind in _FIELDS:
-            widget = getattr(self.form, widget_name)
             value = getattr(self.obj, prop)
+            if kind == "vector":
+                for axis, component in zip(_AXES, value):
+                    getattr(self.form, f"{widget_name}_{axis}").setProperty(
+                        "value", FreeCAD.Units.Quantity(component, FreeCAD.Units.Length))
+                continue
+            widget = getattr(self.form, widget_name)
             if kind == "length":
                 widget.setProperty("value", value)
             elif kind == "float":
                 widget.setValue(float(value))
             elif kind == "choice":
                 widget.setCurrentIndex(max(0, widget.findText(value)))
+            elif kind == "text":
+                widget.setText(value)
+            elif kind == "link":
+                widget.setCurrentIndex(max(0, widget.findData(value.Name if value is not None else "")))
             else:
                 widget.setValue(int(value))
 
     def widget_values(self):
-        """{property: value} as the widgets show them; lengths in mm."""
+        """{property: value} as the widgets show them; lengths in mm, vectors as tuples, links as
+        the objects."""
         values = {}
         for prop, widget_name, kind in _FIELDS:
+            if kind == "vector":
+                values[prop] = tuple(_millimetres(getattr(self.form, f"{widget_name}_{axis}"))
+                                     for axis in _AXES)
+                continue
             widget = getattr(self.form, widget_name)
             if kind == "length":
-                values[prop] = widget.property("value").getValueAs("mm").Value
+                values[prop] = _millimetres(widget)
             elif kind == "float":
                 values[prop] = widget.value()
             elif kind == "choice":
                 values[prop] = widget.currentText()
+            elif kind == "text":
+                values[prop] = widget.text().strip()
+            elif kind == "link":
+                values[prop] = self.obj.Document.getObject(widget.currentData()) if widget.currentData() else None
             else:
                 values[prop] = widget.value()
         return values
@@ -144,6 +183,37 @@ class MeshTaskPanel:
             min_size=values["MinSize"] or None, facet_distance=values["FacetDistance"] or None,
             facet_radius_edge=values["FacetRadiusEdge"], radius_edge_ratio=values["RadiusEdgeRatio"],
             seed=values["Seed"])
+        if values["Algorithm"] == "Anisotropic":
+            mesh_object.metric_from(self.obj.Label, values["MetricSource"], values["MetricSizes"],
+                                    values["MetricFile"], values["MetricResult"])
+
+    # -- the anisotropic mode --------------------------------------------------------------
+    def fill_results(self):
+        """The FEM result objects of the document, for a metric derived from one of them."""
+        combo = self.form.metric_result
+        combo.clear()
+        combo.addItem("(none)", "")
+        for obj in self.obj.Document.Objects:
+            if obj.isDerivedFrom("Fem::FemResultObject"):
+                combo.addItem(obj.Label, obj.Name)
+
+    def show_mode(self, *_):
+        """The metric group for the anisotropic mesher, and in it the inputs of the chosen source."""
+        anisotropic_mode = self.form.algorithm.currentText() == "Anisotropic"
+        self.form.setWindowTitle("Anisotropic mesh" if anisotropic_mode else "Interleaved Delaunay mesh")
+        self.form.metric_group.setVisible(anisotropic_mode)
+        source = self.form.metric_source.currentText()
+        for widget_source, names in _METRIC_WIDGETS.items():
+            for name in names:
+                for widget in (getattr(self.form, name), getattr(self.form, f"{name}_label", None)):
+                    if widget is not None:
+                        widget.setVisible(widget_source == source)
+
+    def choose_metric_file(self):
+        path, _ = QtGui.QFileDialog.getOpenFileName(
+            self.form, "MEDIT metric file", self.form.metric_file.text(), "MEDIT solution (*.sol *.solb)")
+        if path:
+            self.form.metric_file.setText(path)
 
     def changed_values(self):
         """{property: value} of the widgets that differ from the object, validated first."""
@@ -178,6 +248,10 @@ class MeshTaskPanel:
             return
         self.form.log.clear()
         self._last_logged = {}
+        if self.form.algorithm.currentText() == "Anisotropic" and not anisotropic.anisotropic_mesher_available():
+            self.set_status("Not meshed: no anisotropic mesher in this build.")
+            self.log(anisotropic.UNAVAILABLE_MESSAGE, _ERROR_COLOR)
+            return
         try:
             changed = self.changed_values()
         except InvalidParameterError as error:
@@ -268,6 +342,7 @@ class MeshTaskPanel:
 
     def set_busy(self, busy):
         self.form.parameters_group.setEnabled(not busy)
+        self.form.metric_group.setEnabled(not busy)
         self.form.stop_button.setEnabled(busy)
         if busy:
             self.form.progress.setRange(0, 0)
@@ -311,7 +386,8 @@ class MeshTaskPanel:
             f"order). Dihedral angles {report.min_dihedral:.1f}° to {report.max_dihedral:.1f}°; "
             f"under 5/10/15°: {report.tets_under_5}/{report.tets_under_10}/{report.tets_under_15} "
             f"tets; radius ratio min {report.min_radius_ratio:.3f}, mean "
-            f"{report.mean_radius_ratio:.3f}.")
+            f"{report.mean_radius_ratio:.3f}."
+            + "".join(f" {label}: {value}." for label, value in anisotropic.metric_measures(self.obj)))
         self.form.histogram_label.setPixmap(histogram_pixmap(report.dihedral_histogram, width_px=340,
                                                              height_px=170))
 
@@ -343,15 +419,27 @@ def _saved_report(mesh_obj):
 
 
 def _plain(value):
-    """Property value as the widgets give it: lengths in mm, the rest as is."""
+    """Property value as the widgets give it: lengths in mm, vectors as tuples, the rest as is."""
     if isinstance(value, FreeCAD.Units.Quantity):
         return value.getValueAs("mm").Value
+    if isinstance(value, FreeCAD.Vector):
+        return tuple(value)
     return value
+
+
+def _millimetres(quantity_spin_box):
+    return quantity_spin_box.property("value").getValueAs("mm").Value
 
 
 def _literal(kind, value):
     """Python source of a property value for a doCommand line (lengths with their unit)."""
-    return repr(f"{value:.12g} mm") if kind == "length" else repr(value)
+    if kind == "length":
+        return repr(f"{value:.12g} mm")
+    if kind == "vector":
+        return f"App.Vector({', '.join(f'{component:.12g}' for component in value)})"
+    if kind == "link":
+        return f"App.ActiveDocument.{value.Name}" if value is not None else "None"
+    return repr(value)
 
 
 def _escape(text):

@@ -23,6 +23,12 @@ class ViewProviderInterleavedMesh(mesh_object.StatelessProxy):
     def getIcon(self):
         return icon("mesh_interleaved.svg")
 
+    def claimChildren(self):
+        """FreeCAD FEM's mesh regions and groups of this mesh, under it in the tree as under a
+        Gmsh mesh."""
+        obj = self.Object
+        return list(getattr(obj, "MeshRegionList", [])) + list(getattr(obj, "MeshGroupList", []))
+
     def updateData(self, obj, prop):
         if prop == "FemMesh" and getattr(self, "ViewObject", None) is not None:
             mesh_quality.clear_highlight(self.ViewObject)  # it showed tets of the old mesh

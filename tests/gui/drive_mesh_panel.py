@@ -5,6 +5,8 @@ Environment: FCM_GUI_RESULT (JSON result file), FCM_GUI_SCREENSHOTS (folder), FC
 (a .FCStd path to save and reopen), FCM_GUI_LONG_SIZE (a max size that meshes for several
 seconds, for the cancel checks). The process exits 0 when every check passed.
 """
+import importlib.util
+import inspect
 import json
 import os
 import sys
@@ -12,6 +14,7 @@ import time
 
 import FreeCAD
 import FreeCADGui
+import freecad_mesher
 from PySide import QtCore, QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
@@ -22,6 +25,8 @@ Buttons = QtGui.QDialogButtonBox
 PANEL = "MeshInterleavedPanel"
 MESH_SIZE_MM = 2.5
 MESH_SIZE = f"{MESH_SIZE_MM:g} mm"
+REGION_SIZE = "0.8 mm"
+FINISHED = ("Meshed", "Failed", "Stopped")  # how the panel's status starts once a run is over
 
 
 def main(driver):
@@ -52,8 +57,7 @@ def main(driver):
     element_order = panel.findChild(QtGui.QComboBox, "element_order")
     element_order.setCurrentIndex(element_order.findText("2nd"))
     task_button(window, Buttons.Apply).click()
-    seconds = driver.wait_until(lambda: status(panel).startswith(("Meshed", "Failed", "Stopped")),
-                                120, "the first mesh")
+    seconds = driver.wait_until(lambda: status(panel).startswith(FINISHED), 120, "the first mesh")
     driver.check("first mesh finished", status(panel).startswith("Meshed"), status(panel))
     driver.result["first_mesh_s"] = round(seconds, 2)
     driver.check("MaxSize written from the panel",
@@ -110,6 +114,8 @@ def main(driver):
     driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "mesh_3d_view.png")
 
     check_stop_and_cancel(driver, window, document, mesh, counts)
+    counts = check_region_and_group(driver, window, document, box, mesh, counts)
+    check_anisotropic(driver, window, document, box, mesh, counts)
     check_quality_report(driver, window, document, mesh)
     check_preferences(driver, window, document, box)
     check_fem_workbench(driver, window)
@@ -123,7 +129,7 @@ def check_failure_keeps_mesh(driver, window, panel, mesh, counts):
     parameters.SetString("MesherExecutable", "/nonexistent/fcm-tet")
     type_quantity(panel, "max_size", "3 mm")
     task_button(window, Buttons.Apply).click()
-    driver.wait_until(lambda: not status(panel).startswith("Meshing"), 30, "the failing run")
+    driver.wait_until(lambda: status(panel).startswith(FINISHED), 30, "the failing run")
     log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
     driver.check("failure reported in the panel", status(panel).startswith("Failed (MesherExecutableError)")
                  and "/nonexistent/fcm-tet" in log_text, [status(panel), log_text[-300:]])
@@ -179,6 +185,138 @@ def check_stop_and_cancel(driver, window, document, mesh, counts):
             task_button(window, Buttons.Cancel).click()
             driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
         driver.check(f"{how}: mesh object still there", document.getObject(mesh.Name) is not None)
+
+
+def check_region_and_group(driver, window, document, box, mesh, counts):
+    """Mesh region on the bore, mesh group on the top face, through the toolbar and FreeCAD FEM's
+    own panels; then a re-mesh on Apply. Returns the counts of the new mesh."""
+    bore = face_name(box, lambda face: face.Surface.__class__.__name__ == "Cylinder")
+    top = face_name(box, lambda face: abs(face.CenterOfMass.z - box.Shape.BoundBox.ZMax) < 1e-9)
+    bore_nodes_before = len(mesh.FemMesh.getNodesByFace(box.Shape.getElement(bore)))
+
+    driver.step("mesh region on the bore face")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, box.Name, bore)
+    toolbar_action(window, "FEM Mesher", "Mesh region").trigger()
+    length_field = wait_for_widget(driver, window, "if_elelen", "FreeCAD's mesh region panel")
+    region = mesh.MeshRegionList[-1] if mesh.MeshRegionList else None
+    driver.check("region: made by ObjectsFem, in MeshRegionList",
+                 region is not None and getattr(region.Proxy, "Type", "") == "Fem::MeshRegion",
+                 [o.Name for o in mesh.MeshRegionList])
+    driver.check("region: References from the selection",
+                 references(region) == [(box.Name, (bore,))], references(region))
+    length_field.selectAll()
+    length_field.insert(REGION_SIZE)
+    driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_region_panel.png")
+    task_button(window, Buttons.Ok).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the region panel to close")
+    driver.check("region: the length typed in FreeCAD's panel is stored",
+                 abs(region.CharacteristicLength.getValueAs("mm").Value
+                     - FreeCAD.Units.Quantity(REGION_SIZE).getValueAs("mm").Value) < 1e-9,
+                 str(region.CharacteristicLength))
+
+    driver.step("mesh group on the top face")
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, box.Name, top)
+    toolbar_action(window, "FEM Mesher", "Mesh group").trigger()
+    driver.wait_until(lambda: FreeCADGui.Control.activeDialog(), 10, "FreeCAD's mesh group panel")
+    group = mesh.MeshGroupList[-1] if mesh.MeshGroupList else None
+    task_button(window, Buttons.Ok).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the group panel to close")
+    driver.check("group: made by ObjectsFem, in MeshGroupList, References from the selection",
+                 group is not None and getattr(group.Proxy, "Type", "") == "Fem::MeshGroup"
+                 and references(group) == [(box.Name, (top,))], references(group))
+    children = mesh.ViewObject.Proxy.claimChildren()
+    driver.check("region and group shown under the mesh in the tree", children == [region, group],
+                 [c.Name for c in children])
+    console = find_widget(window, "Gui::PythonConsole", visible=False).toPlainText()
+    for line in (f"region = ObjectsFem.makeMeshRegion(App.ActiveDocument, App.ActiveDocument.{mesh.Name}, ",
+                 f"region.References = [(App.ActiveDocument.{box.Name}, ('{bore}',))]",
+                 f"group = ObjectsFem.makeMeshGroup(App.ActiveDocument, App.ActiveDocument.{mesh.Name}, False)"):
+        driver.check(f"console shows: {line}", line in console, console[-1500:])
+    driver.check("region and group: no re-mesh before Apply", mesh.FemMesh.VolumeCount == counts["volumes"])
+
+    driver.step("re-mesh with the region and the group (Apply)")
+    FreeCADGui.Selection.clearSelection()
+    double_click_tree_item(window, mesh.Label)
+    panel = wait_for_panel(driver, window)
+    task_button(window, Buttons.Apply).click()
+    driver.wait_until(lambda: status(panel).startswith(FINISHED), 120, "the re-mesh")
+    driver.check("region: re-mesh on Apply finished", status(panel).startswith("Meshed"), status(panel))
+    task_button(window, Buttons.Ok).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the panel to close")
+    femmesh = mesh.FemMesh
+    driver.result["region"] = {
+        "mesher_applies_regions": importlib.util.find_spec("freecad_mesher.app.mesh_regions") is not None,
+        "size_mm": MESH_SIZE_MM, "region_size": REGION_SIZE, "face": bore,
+        "face_nodes_before": bore_nodes_before,
+        "face_nodes_after": len(femmesh.getNodesByFace(box.Shape.getElement(bore))),
+        "volumes_before": counts["volumes"], "volumes_after": femmesh.VolumeCount,
+        "group_in_femmesh": group.Name in [femmesh.getGroupName(g) for g in femmesh.Groups],
+    }
+    return {"nodes": femmesh.NodeCount, "volumes": femmesh.VolumeCount, "faces": femmesh.FaceCount}
+
+
+def check_anisotropic(driver, window, document, box, mesh, counts):
+    driver.step("Mesh anisotropically")
+    available = "algorithm" in inspect.signature(freecad_mesher.make_mesh_object).parameters
+    driver.result["anisotropic_available"] = available
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, box.Name)
+    before = {o.Name for o in document.Objects}
+    message = {}
+
+    def read_message_box():
+        box_widget = QtGui.QApplication.activeModalWidget()
+        if isinstance(box_widget, QtGui.QMessageBox):
+            message["text"] = box_widget.text()
+            driver.grab(box_widget, "anisotropic_unavailable.png")
+            box_widget.accept()
+
+    if not available:
+        QtCore.QTimer.singleShot(800, read_message_box)
+    toolbar_action(window, "FEM Mesher", "Mesh anisotropically").trigger()
+    if available:
+        panel = wait_for_panel(driver, window)
+        driver.check("anisotropic: the panel opens in its anisotropic mode",
+                     panel.findChild(QtGui.QGroupBox, "metric_group").isVisible()
+                     and document.ActiveObject.Algorithm == "Anisotropic")
+        task_button(window, Buttons.Cancel).click()
+        driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+    else:
+        driver.check("anisotropic: the command says the mesher is not in this build",
+                     "not available in this build" in message.get("text", ""), message)
+        driver.check("anisotropic: the command made nothing",
+                     {o.Name for o in document.Objects} == before)
+
+    driver.step("the panel's anisotropic mode")
+    FreeCADGui.Selection.clearSelection()
+    double_click_tree_item(window, mesh.Label)
+    panel = wait_for_panel(driver, window)
+    metric_group = panel.findChild(QtGui.QGroupBox, "metric_group")
+    driver.check("anisotropic: metric inputs hidden for the interleaved mesher", not metric_group.isVisible())
+    algorithm = panel.findChild(QtGui.QComboBox, "algorithm")
+    algorithm.setCurrentIndex(algorithm.findText("Anisotropic"))
+    for axis, size in zip("xyz", ("2 mm", "2 mm", "0.5 mm")):
+        type_quantity(panel, f"metric_size_{axis}", size)
+    driver.spin(0.2)
+    driver.check("anisotropic: metric inputs shown, sizes along X, Y, Z",
+                 metric_group.isVisible()
+                 and panel.findChild(QtGui.QAbstractSpinBox, "metric_size_z").isVisible()
+                 and not panel.findChild(QtGui.QLineEdit, "metric_file").isVisible())
+    if not available:
+        task_button(window, Buttons.Apply).click()
+        driver.spin(0.3)
+        log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+        driver.check("anisotropic: Apply says the mesher is not in this build and meshes nothing",
+                     "not available in this build" in log_text and mesh.Algorithm == "Interleaved"
+                     and mesh.FemMesh.VolumeCount == counts["volumes"], [log_text[-300:], mesh.Algorithm])
+    driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel_anisotropic.png")
+    task_button(window, Buttons.Cancel).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+    driver.check("anisotropic: Cancel leaves the mesh object as it was",
+                 mesh.Algorithm == "Interleaved" and tuple(mesh.MetricSizes) == (0.0, 0.0, 0.0)
+                 and mesh.FemMesh.VolumeCount == counts["volumes"])
 
 
 def check_quality_report(driver, window, document, mesh):
@@ -283,6 +421,7 @@ def check_save_and_reopen(driver, document, mesh, counts):
     path = os.environ["FCM_GUI_SAVE"]
     document.saveAs(path)
     name, size = mesh.Name, mesh.MaxSize.getValueAs("mm").Value
+    regions_faces = [references(obj)[0] for obj in (mesh.MeshRegionList[0], mesh.MeshGroupList[0])]
     FreeCAD.closeDocument(document.Name)
     driver.spin(0.3)
     reopened = FreeCAD.openDocument(path)
@@ -294,6 +433,20 @@ def check_save_and_reopen(driver, document, mesh, counts):
                  and again.ElementOrder == "2nd" and again.Shape is not None)
     driver.check("reopened: our view provider", type(again.ViewObject.Proxy).__name__
                  == "ViewProviderInterleavedMesh", type(again.ViewObject.Proxy).__name__)
+    region, group = (again.MeshRegionList or [None])[0], (again.MeshGroupList or [None])[0]
+    driver.check("reopened: the mesh region, its length and references",
+                 region is not None and region.Proxy.Type == "Fem::MeshRegion"
+                 and abs(region.CharacteristicLength.getValueAs("mm").Value
+                         - FreeCAD.Units.Quantity(REGION_SIZE).getValueAs("mm").Value) < 1e-9
+                 and references(region) == [regions_faces[0]],
+                 region and [str(region.CharacteristicLength), references(region)])
+    driver.check("reopened: the mesh group and its references", group is not None
+                 and group.Proxy.Type == "Fem::MeshGroup"
+                 and references(group) == [regions_faces[1]], references(group))
+    driver.check("reopened: region and group under the mesh in the tree",
+                 again.ViewObject.Proxy.claimChildren() == [region, group])
+    driver.check("reopened: mesher and metric properties", again.Algorithm == "Interleaved"
+                 and again.MetricSource == "Constant sizes" and "MetricFile" in again.PropertiesList)
     menu = QtGui.QMenu()
     again.ViewObject.Proxy.setupContextMenu(again.ViewObject, menu)
     entries = [action.text() for action in menu.actions()]
@@ -364,9 +517,25 @@ def check_toolbar(driver, window, title, where):
     toolbars = [t for t in window.findChildren(QtGui.QToolBar) if t.windowTitle() == title and t.isVisible()]
     texts = [a.text().replace("&", "") for t in toolbars for a in t.actions()]
     driver.check(f"toolbar in {where}", texts == ["Mesh with the interleaved Delaunay mesher",
+                                                  "Mesh anisotropically", "Mesh region", "Mesh group",
                                                   "Mesh quality report", "Clear mesh"], texts)
     icons = [not a.icon().isNull() for t in toolbars for a in t.actions()]
     driver.check(f"toolbar icons in {where}", icons and all(icons), icons)
+
+
+def references(obj):
+    """An object's References as (object name, sub-element names): plain data for the JSON result
+    (a detail holding a document object would outlive its document)."""
+    return [(linked.Name, tuple(names)) for linked, names in obj.References] if obj is not None else None
+
+
+def face_name(part, predicate):
+    return next(f"Face{i}" for i, face in enumerate(part.Shape.Faces, start=1) if predicate(face))
+
+
+def wait_for_widget(driver, window, object_name, what):
+    driver.wait_until(lambda: find_widget(window, object_name=object_name) is not None, 20, what)
+    return find_widget(window, object_name=object_name)
 
 
 def wait_for_panel(driver, window):
