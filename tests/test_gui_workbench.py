@@ -199,7 +199,8 @@ def test_preferences_set_the_defaults_of_a_new_mesh(gui_run):
 
 
 def test_our_toolbar_is_in_the_fem_workbench(gui_run):
-    assert_checks(gui_run, "toolbar in the FEM workbench", "toolbar icons in the FEM workbench")
+    assert_checks(gui_run, "toolbar in the FEM workbench", "toolbar icons in the FEM workbench",
+                  "the FEM Mesher command group lists every command")
 
 
 def test_save_reopen_and_clear(gui_run):

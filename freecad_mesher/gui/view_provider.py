@@ -95,12 +95,20 @@ def _show_report(obj):
 
 def adopt_view_providers(document):
     """Give our view provider to the mesh objects of a document saved without one (made in
-    FreeCADCmd, where there is no GUI): icon, double-click and panel then work as for the rest."""
+    FreeCADCmd, where there is no GUI) or restored without attach(): icon, double-click, panel
+    and the regions and groups under the mesh then work as for the rest."""
     for obj in document.Objects:
         view_object = getattr(obj, "ViewObject", None)
-        if (mesh_object.is_interleaved_mesh(obj) and view_object is not None
-                and not isinstance(getattr(view_object, "Proxy", None), ViewProviderInterleavedMesh)):
+        if mesh_object.is_interleaved_mesh(obj) and view_object is not None and not _attached(view_object):
             ViewProviderInterleavedMesh(view_object)
+
+
+def _attached(view_object):
+    """True for our view provider once FreeCAD has called its attach(). 0.20 restores the proxy of
+    a FemMeshObjectPython from the FCStd without calling attach(), which leaves the proxy not
+    knowing its object (no children in the tree, no highlight reset); a new one is attached."""
+    proxy = getattr(view_object, "Proxy", None)
+    return isinstance(proxy, ViewProviderInterleavedMesh) and hasattr(proxy, "Object")
 
 
 class DocumentObserver:

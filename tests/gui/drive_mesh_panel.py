@@ -26,6 +26,8 @@ PANEL = "MeshInterleavedPanel"
 MESH_SIZE_MM = 2.5
 MESH_SIZE = f"{MESH_SIZE_MM:g} mm"
 REGION_SIZE = "0.8 mm"
+TOOLBAR_TEXTS = ["Mesh with the interleaved Delaunay mesher", "Mesh anisotropically", "Mesh region",
+                 "Mesh group", "Mesh quality report", "Clear mesh"]
 FINISHED = ("Meshed", "Failed", "Stopped")  # how the panel's status starts once a run is over
 
 
@@ -414,6 +416,15 @@ def check_fem_workbench(driver, window):
     FreeCADGui.activateWorkbench("FemWorkbench")
     driver.spin(1.0)
     check_toolbar(driver, window, "FEM Mesher", "the FEM workbench")
+    # FreeCAD 1.0+ puts this group into FEM's Mesh menu as a submenu (InitGui's manipulator);
+    # 0.20 has no manipulators (nor a menu to show the group in, so no action of it to look at),
+    # but the group command is registered the same way and must name every command.
+    from freecad_mesher.gui import commands
+    group = FreeCADGui.Command.get(commands.COMMAND_GROUP)
+    listed = commands.CommandGroup().GetCommands()
+    texts = [FreeCADGui.Command.get(name).getInfo()["menuText"].replace("&", "") for name in listed]
+    driver.check("the FEM Mesher command group lists every command", group is not None
+                 and group.getInfo()["menuText"] == "FEM Mesher" and texts == TOOLBAR_TEXTS, texts)
 
 
 def check_save_and_reopen(driver, document, mesh, counts):
@@ -516,9 +527,7 @@ def toolbar_action(window, toolbar_title, text):
 def check_toolbar(driver, window, title, where):
     toolbars = [t for t in window.findChildren(QtGui.QToolBar) if t.windowTitle() == title and t.isVisible()]
     texts = [a.text().replace("&", "") for t in toolbars for a in t.actions()]
-    driver.check(f"toolbar in {where}", texts == ["Mesh with the interleaved Delaunay mesher",
-                                                  "Mesh anisotropically", "Mesh region", "Mesh group",
-                                                  "Mesh quality report", "Clear mesh"], texts)
+    driver.check(f"toolbar in {where}", texts == TOOLBAR_TEXTS, texts)
     icons = [not a.icon().isNull() for t in toolbars for a in t.actions()]
     driver.check(f"toolbar icons in {where}", icons and all(icons), icons)
 
