@@ -18,7 +18,7 @@ cmake --build "$BUILD" --target fuzz_medit_reader -j"${FCM_FUZZ_BUILD_JOBS:-2}" 
 
 WORK=$BUILD/corpus-work
 rm -rf "$WORK" && mkdir -p "$WORK" "$BUILD/artifacts"
-cp "$HERE"/corpus/* "$WORK"/
+cp -r "$HERE"/corpus/. "$WORK"/   # seeds and found/ (libFuzzer reads folders recursively)
 
 set +e
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
