@@ -81,3 +81,15 @@ def test_a_really_full_disk_is_reported_and_the_document_is_kept(tiny_disk, mess
     assert message in out and "free disk space" in out
     assert "OBJECTS 1" in out
     assert os.listdir(tiny_disk) == []  # the exchange folder is removed
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "core/native_runner.py reads the mesher's stdout as strict UTF-8 (Popen text=True): the "
+    "PROGRESS line naming input.mesh kills the stdout reader thread, the STATS line is never read "
+    "and the run fails with 'finished without reporting its statistics'; errors='replace' fixes it (checked in a scratch copy)"))
+def test_a_temporary_folder_whose_name_is_not_utf8_still_meshes(tmp_path):
+    folder = os.fsencode(tmp_path) + b"/tmp\xe9"  # a Latin-1 name, as older systems make them
+    os.mkdir(folder)
+    out = run_child(2.0, environment={"TMPDIR": os.fsdecode(folder)})
+    assert "RAISED" not in out, out
+    assert "OBJECTS 2" in out
