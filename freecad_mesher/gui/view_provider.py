@@ -116,7 +116,7 @@ class DocumentObserver:
 
     0.20 signals only the document's creation, before its objects are read; the GUI restores the
     view providers' state (GuiDocument.xml) after the App side in both versions. So adoption
-    waits until the event loop runs again, when opening is over.
+    waits until the event loop runs again and the document is no longer restoring.
     """
 
     def slotCreatedDocument(self, document):
@@ -126,8 +126,15 @@ class DocumentObserver:
 
 def _adopt_by_name(document_name):
     document = FreeCAD.listDocuments().get(document_name)
-    if document is not None:
-        adopt_view_providers(document)
+    if document is None:
+        return
+    if document.Restoring:  # opening spun the event loop (progress bar): come back when it is over
+        QtCore.QTimer.singleShot(_RESTORE_POLL_MS, lambda: _adopt_by_name(document_name))
+        return
+    adopt_view_providers(document)
+
+
+_RESTORE_POLL_MS = 50
 
 
 mesh_object.register_view_provider(ViewProviderInterleavedMesh)
