@@ -147,13 +147,15 @@ def test_a_thin_wall_above_min_size_is_meshed(doc):
     assert mesh.FemMesh.VolumeCount > 100  # and the self-checks (volume, nodes on faces) passed
 
 
-def boundary_nodes_found_by_freecad(mesh, shape):
-    """(face name, nodes of its group, nodes getNodesByFace finds) for every face."""
+def assert_freecad_finds_every_boundary_node(mesh, shape):
+    """getNodesByFace, the search FEM constraints use, finds every node of each face's group."""
     femmesh = mesh.FemMesh
     for group in femmesh.Groups:
         if femmesh.getGroupElementType(group) == "Node":
             name = femmesh.getGroupName(group)
-            yield name, set(femmesh.getGroupElements(group)), set(femmesh.getNodesByFace(shape.getElement(name)))
+            expected = set(femmesh.getGroupElements(group))
+            missed = expected - set(femmesh.getNodesByFace(shape.getElement(name)))
+            assert expected and not missed, f"{name}: {len(missed)} of {len(expected)} nodes missed"
 
 
 def test_faces_with_a_large_tolerance_mesh_and_keep_every_boundary_node(doc):
@@ -162,8 +164,7 @@ def test_faces_with_a_large_tolerance_mesh_and_keep_every_boundary_node(doc):
     assert {face.Tolerance for face in shape.Faces} == {1e-3}
     part = add_part(doc, shape, "Tolerant")
     mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="2nd")
-    for name, expected, found in boundary_nodes_found_by_freecad(mesh, part.Shape):
-        assert expected and expected <= found, f"{name}: {len(expected - found)} of {len(expected)} missed"
+    assert_freecad_finds_every_boundary_node(mesh, part.Shape)
 
 
 # A diode package written by another CAD tool (shipped with FreeCAD): face tolerances 1e-7, edge and
@@ -178,8 +179,7 @@ STEP_WITH_LOOSE_EDGE_TOLERANCES = "/usr/share/freecad/Mod/Idf/Idflibs/SMB_DO_214
 def test_a_step_file_with_loose_edge_tolerances_meshes_with_every_boundary_node_found(doc):
     part = add_part(doc, Part.read(STEP_WITH_LOOSE_EDGE_TOLERANCES), "Diode")
     mesh = freecad_mesher.make_mesh(doc, part, max_size=1.5, element_order="1st")
-    for name, expected, found in boundary_nodes_found_by_freecad(mesh, part.Shape):
-        assert expected <= found, f"{name}: {len(expected - found)} of {len(expected)} missed"
+    assert_freecad_finds_every_boundary_node(mesh, part.Shape)
 
 
 def step_file_with_a_gap(folder):

@@ -23,7 +23,8 @@ CHILD = textwrap.dedent("""
 
     shape = parts.plate_with_fillets_and_holes()
     with tempfile.TemporaryDirectory() as folder:
-        mesh_shape(shape, MeshParameters(max_size=2.5, element_order="2nd", seed={seed}), work_dir=folder)
+        parameters = MeshParameters(max_size=2.5, element_order="2nd", seed={seed})
+        mesh_shape(shape, parameters, work_dir=folder)
         for name in ("input.mesh", "output.mesh"):
             with open(f"{{folder}}/{{name}}", "rb") as exchange_file:
                 print(name, digest(exchange_file.read()))

@@ -86,7 +86,8 @@ def test_a_really_full_disk_is_reported_and_the_document_is_kept(tiny_disk, mess
 @pytest.mark.xfail(strict=True, reason=(
     "core/native_runner.py reads the mesher's stdout as strict UTF-8 (Popen text=True): the "
     "PROGRESS line naming input.mesh kills the stdout reader thread, the STATS line is never read "
-    "and the run fails with 'finished without reporting its statistics'; errors='replace' fixes it (checked in a scratch copy)"))
+    "and the run fails with 'finished without reporting its statistics'; errors='replace' fixes it "
+    "(checked in a scratch copy)"))
 def test_a_temporary_folder_whose_name_is_not_utf8_still_meshes(tmp_path):
     folder = os.fsencode(tmp_path) + b"/tmp\xe9"  # a Latin-1 name, as older systems make them
     os.mkdir(folder)

@@ -65,10 +65,11 @@ def _check_no_feature_thinner_than_min_size(inventory, parameters):
     raise InvalidGeometryError(
         f"Face{first} and Face{second} face each other {thinnest.gap:.3g} mm apart (a {thinnest.kind} "
         f"{thinnest.gap:.3g} mm thick){more}, less than min_size = {parameters.min_size:g} mm, so the "
-        f"mesher cannot separate them. Resolving it needs min_size below {thinnest.gap:.3g} mm (with "
+        f"mesher cannot separate them. Meshing it needs min_size below {thinnest.gap:.3g} mm (with "
         f"the default min_size, max_size below {50 * thinnest.gap:.3g} mm) and elements that small "
-        f"across the {thinnest.kind}: about {estimate:.2g} tetrahedra there (max_tets = {parameters.max_tets}); "
-        f"otherwise thicken or remove the {thinnest.kind} (e.g. Part > Defeaturing)"
+        f"across the {thinnest.kind}: about {estimate:.2g} tetrahedra there "
+        f"(max_tets = {parameters.max_tets}); otherwise thicken or remove the {thinnest.kind} "
+        f"(e.g. Part > Defeaturing)"
     )
 
 
