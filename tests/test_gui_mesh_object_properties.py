@@ -141,3 +141,44 @@ def test_initgui_puts_our_commands_into_the_fem_workbench(with_manipulators, fem
             {"insert": "FemMesher_Commands", "menuItem": "FEM_MeshGmshFromShape", "after": ""}]
     else:
         assert gui.manipulators == [] and not hasattr(gui, "addWorkbenchManipulator")
+
+
+def test_store_algorithm_keeps_what_metric_argument_gives_back(doc, tmp_path):
+    mesh = mesh_object.create_mesh_object(doc)
+    tensor = [[0.25, 0, 0], [0, 0.0625, 0], [0, 0, 4.0]]
+    mesh_object.store_algorithm(mesh, "anisotropic", tensor)
+    assert mesh.Algorithm == "Anisotropic" and tuple(mesh.MetricSizes) == (2, 4, 0.5)
+    assert mesh_object.metric_argument(mesh) == tensor
+    sol = tmp_path / "field.sol"
+    sol.write_text("MeshVersionFormatted 2\nDimension 3\nEnd\n")
+    mesh_object.store_algorithm(mesh, "anisotropic", sol)
+    assert mesh.MetricSource == "MEDIT .sol file" and mesh_object.metric_argument(mesh) == str(sol)
+    result = ObjectsFem.makeResultMechanical(doc, "Result")
+    mesh_object.store_algorithm(mesh, "anisotropic", result)
+    assert mesh.MetricSource == "CalculiX result" and mesh_object.metric_argument(mesh) == result
+    mesh_object.store_algorithm(mesh, "interleaved")
+    assert mesh.Algorithm == "Interleaved"
+
+
+@pytest.mark.parametrize("algorithm, metric, named", [
+    ("delaunay", None, "algorithm must be one of interleaved, anisotropic"),
+    ("anisotropic", None, "needs metric="),
+    ("anisotropic", [[1, 0.5, 0], [0.5, 1, 0], [0, 0, 1]], "must be diagonal"),
+    ("anisotropic", [[1, 0, 0], [0, -1, 0], [0, 0, 1]], "positive definite"),
+    ("anisotropic", [[1, 0], [0, 1]], "3x3 tensor"),
+    ("anisotropic", lambda x, y, z: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "sample it into a MEDIT .sol"),
+])
+def test_store_algorithm_refuses_what_the_document_cannot_hold(doc, algorithm, metric, named):
+    mesh = mesh_object.create_mesh_object(doc)
+    with pytest.raises(InvalidParameterError, match=named):
+        mesh_object.store_algorithm(mesh, algorithm, metric)
+    assert mesh.Algorithm == "Interleaved" and tuple(mesh.MetricSizes) == (0, 0, 0)
+
+
+def test_metric_measures_come_from_the_statistics_of_an_anisotropic_mesh(doc):
+    mesh = mesh_object.create_mesh_object(doc)
+    assert mesh_object.metric_measures(mesh) == []
+    mesh.MeshStatistics = ('{"quality": {}, "native": {"vertices": 120, "metric_edges_in_range": 0.9534},'
+                           ' "metric": {"min_quality_in_metric": 0.41}}')
+    assert mesh_object.metric_measures(mesh) == [("Metric edges in range", "0.9534"),
+                                                 ("Min quality in metric", "0.41")]

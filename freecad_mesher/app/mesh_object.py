@@ -14,8 +14,10 @@ The anisotropic mesher reads `Algorithm` and the metric: `MetricSource` chooses 
   M = diag(1/h_x^2, 1/h_y^2, 1/h_z^2) in mm^-2; a rotated constant metric is given as a .sol file;
 - "MEDIT .sol file": `MetricFile`, a .sol with its background .mesh beside it (same stem);
 - "CalculiX result": `MetricResult`, a FEM result object of the analysis.
-metric_argument(obj) turns them into the `metric=` argument of make_mesh/make_mesh_object.
+metric_argument(obj) turns them into the `metric=` argument of make_mesh/make_mesh_object and
+store_algorithm(obj, algorithm, metric) writes such an argument into them.
 """
+import json
 import os
 
 import FreeCAD
@@ -158,3 +160,69 @@ def metric_from(label, source, sizes, path, result):
 def sizes_to_tensor(sizes):
     """Metric tensor (mm^-2) whose unit edges are `sizes` (mm) long along X, Y and Z."""
     return [[1.0 / sizes[row] ** 2 if row == column else 0.0 for column in range(3)] for row in range(3)]
+
+
+def store_algorithm(obj, algorithm, metric=None):
+    """Write make_mesh_object's `algorithm=` ("interleaved", "anisotropic") and `metric=` into the
+    object's properties, so that remesh and the panel find them; metric_argument reads them back.
+    A metric the document cannot hold is refused by name."""
+    chosen = {name.lower(): name for name in ALGORITHMS}.get(str(algorithm).lower())
+    if chosen is None:
+        raise InvalidParameterError(f"algorithm must be one of {', '.join(n.lower() for n in ALGORITHMS)}, "
+                                    f"got {algorithm!r}")
+    if chosen == "Anisotropic" and metric is None:
+        raise InvalidParameterError("algorithm='anisotropic' needs metric=: a 3x3 tensor (mm^-2), "
+                                    "a .sol file or a CalculiX result object")
+    if metric is not None:
+        _store_metric(obj, metric)
+    obj.Algorithm = chosen
+
+
+def _store_metric(obj, metric):
+    if isinstance(metric, (str, os.PathLike)):
+        obj.MetricSource, obj.MetricFile = "MEDIT .sol file", os.fspath(metric)
+    elif hasattr(metric, "isDerivedFrom") and metric.isDerivedFrom("Fem::FemResultObject"):
+        obj.MetricSource, obj.MetricResult = "CalculiX result", metric
+    elif callable(metric):
+        raise InvalidParameterError(
+            "a metric given as a function cannot be kept in the document: sample it into a MEDIT "
+            ".sol file (freecad_mesher.core.metric) and pass the file's path")
+    else:
+        obj.MetricSource, obj.MetricSizes = "Constant sizes", FreeCAD.Vector(*_diagonal_sizes(metric))
+
+
+def _diagonal_sizes(tensor):
+    """Edge lengths along X, Y, Z of a diagonal metric tensor (mm^-2)."""
+    try:
+        rows = [[float(value) for value in row] for row in tensor]
+    except (TypeError, ValueError):
+        rows = []
+    if len(rows) != 3 or any(len(row) != 3 for row in rows):
+        raise InvalidParameterError(f"a constant metric must be a 3x3 tensor (mm^-2), got {tensor!r}")
+    if any(rows[i][j] != 0.0 for i in range(3) for j in range(3) if i != j):
+        raise InvalidParameterError(
+            "the mesh object keeps a constant metric as sizes along X, Y and Z, so its tensor must "
+            f"be diagonal, got {rows}; give a rotated metric as a MEDIT .sol file")
+    if not all(rows[i][i] > 0.0 for i in range(3)):
+        raise InvalidParameterError(f"a metric tensor must be positive definite, got diagonal "
+                                    f"{[rows[i][i] for i in range(3)]}")
+    return [rows[i][i] ** -0.5 for i in range(3)]
+
+
+def metric_measures(obj):
+    """(label, value) rows of the measures in the metric that the object's MeshStatistics holds:
+    its "metric" entry and the mesher's STATS keys naming the metric (edge-length share in
+    [0.71, 1.41], quality in the metric, ...); [] for an isotropic mesh or another mesher's object."""
+    try:
+        statistics = json.loads(getattr(obj, "MeshStatistics", "") or "{}")
+    except ValueError:
+        return []
+    measures = dict(statistics.get("metric") or {})
+    measures.update({key: value for key, value in (statistics.get("native") or {}).items()
+                     if "metric" in key and key not in measures})
+    return [(_sentence_case(key.replace("_", " ")), f"{value:.4g}" if isinstance(value, float) else str(value))
+            for key, value in sorted(measures.items())]
+
+
+def _sentence_case(text):
+    return text[:1].upper() + text[1:]

@@ -56,9 +56,11 @@ class MeshAnisotropicCommand(MeshInterleavedCommand):
                                       anisotropic.UNAVAILABLE_MESSAGE)
             return
         selected = single_selection()
-        if mesh_object.is_interleaved_mesh(selected):
-            FreeCADGui.doCommand(f"App.ActiveDocument.{selected.Name}.Algorithm = 'Anisotropic'")
+        if mesh_object.is_interleaved_mesh(selected):  # its panel, switched over (kept on Apply only)
             FreeCADGui.doCommand(f"Gui.ActiveDocument.setEdit({selected.Name!r})")
+            panel = getattr(selected.ViewObject.Proxy, "panel", None)
+            if panel is not None:
+                panel.choose_algorithm("Anisotropic")
             return
         # A first metric: isotropic at the default size; the panel then stretches it.
         size = preferences.default_max_size(selected.Shape)

@@ -6,7 +6,8 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtCore, QtGui
 
-from . import anisotropic, mesh_quality
+from ..app import mesh_object
+from . import mesh_quality
 from .histogram import histogram_pixmap
 from .resources import icon
 
@@ -82,7 +83,7 @@ class QualityDialog(QtGui.QDialog):
         self.highlight_button.setEnabled(self.obj.ViewObject is not None)
         report = self.quality.report
         # Measures in the metric (an anisotropic mesh's statistics hold them) after the angles.
-        lines = mesh_quality.report_lines(report) + anisotropic.metric_measures(self.obj)
+        lines = mesh_quality.report_lines(report) + mesh_object.metric_measures(self.obj)
         for label, value in lines:
             value_label = QtGui.QLabel(value)
             value_label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)

@@ -197,6 +197,9 @@ class MeshTaskPanel:
             if obj.isDerivedFrom("Fem::FemResultObject"):
                 combo.addItem(obj.Label, obj.Name)
 
+    def choose_algorithm(self, name):
+        self.form.algorithm.setCurrentIndex(self.form.algorithm.findText(name))
+
     def show_mode(self, *_):
         """The metric group for the anisotropic mesher, and in it the inputs of the chosen source."""
         anisotropic_mode = self.form.algorithm.currentText() == "Anisotropic"
@@ -387,7 +390,7 @@ class MeshTaskPanel:
             f"under 5/10/15°: {report.tets_under_5}/{report.tets_under_10}/{report.tets_under_15} "
             f"tets; radius ratio min {report.min_radius_ratio:.3f}, mean "
             f"{report.mean_radius_ratio:.3f}."
-            + "".join(f" {label}: {value}." for label, value in anisotropic.metric_measures(self.obj)))
+            + "".join(f" {label}: {value}." for label, value in mesh_object.metric_measures(self.obj)))
         self.form.histogram_label.setPixmap(histogram_pixmap(report.dihedral_histogram, width_px=340,
                                                              height_px=170))
 
