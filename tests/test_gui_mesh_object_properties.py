@@ -178,7 +178,11 @@ def test_store_algorithm_refuses_what_the_document_cannot_hold(doc, algorithm, m
 def test_metric_measures_come_from_the_statistics_of_an_anisotropic_mesh(doc):
     mesh = mesh_object.create_mesh_object(doc)
     assert mesh_object.metric_measures(mesh) == []
-    mesh.MeshStatistics = ('{"quality": {}, "native": {"vertices": 120, "metric_edges_in_range": 0.9534},'
-                           ' "metric": {"min_quality_in_metric": 0.41}}')
-    assert mesh_object.metric_measures(mesh) == [("Metric edges in range", "0.9534"),
-                                                 ("Min quality in metric", "0.41")]
+    # fcm-aniso's STATS keys (native/aniso), as api.py stores them under "native".
+    mesh.MeshStatistics = ('{"quality": {}, "native": {"vertices": 120, "inconsistent_stars": 0,'
+                           ' "metric_edge_share_in_range": 0.9534, "metric_quality_min": 0.41,'
+                           ' "metric_edge_length_max": 1.62}}')
+    assert mesh_object.metric_measures(mesh) == [("Inconsistent stars at the end", "0"),
+                                                 ("Metric edge length max", "1.62"),
+                                                 ("Edges of metric length in [0.71, 1.41]", "95.3 %"),
+                                                 ("Quality in the metric, smallest", "0.41")]

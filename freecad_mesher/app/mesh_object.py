@@ -209,19 +209,35 @@ def _diagonal_sizes(tensor):
     return [rows[i][i] ** -0.5 for i in range(3)]
 
 
+# The anisotropic mesher's STATS keys that have a better name for users than their own.
+_METRIC_LABELS = {
+    "metric_edge_share_in_range": "Edges of metric length in [0.71, 1.41]",
+    "metric_quality_min": "Quality in the metric, smallest",
+    "metric_quality_mean": "Quality in the metric, mean",
+    "inconsistent_stars": "Inconsistent stars at the end",
+}
+
+
 def metric_measures(obj):
     """(label, value) rows of the measures in the metric that the object's MeshStatistics holds:
-    its "metric" entry and the mesher's STATS keys naming the metric (edge-length share in
-    [0.71, 1.41], quality in the metric, ...); [] for an isotropic mesh or another mesher's object."""
+    its "metric" entry and the mesher's STATS keys about the metric (fcm-aniso's metric_*, e.g.
+    the edge-length share in [0.71, 1.41] and the quality in the metric, and inconsistent_stars);
+    [] for an isotropic mesh or another mesher's object."""
     try:
         statistics = json.loads(getattr(obj, "MeshStatistics", "") or "{}")
     except ValueError:
         return []
     measures = dict(statistics.get("metric") or {})
     measures.update({key: value for key, value in (statistics.get("native") or {}).items()
-                     if "metric" in key and key not in measures})
-    return [(_sentence_case(key.replace("_", " ")), f"{value:.4g}" if isinstance(value, float) else str(value))
+                     if ("metric" in key or key in _METRIC_LABELS) and key not in measures})
+    return [(_METRIC_LABELS.get(key) or _sentence_case(key.replace("_", " ")), _measure_text(key, value))
             for key, value in sorted(measures.items())]
+
+
+def _measure_text(key, value):
+    if key.endswith("_share_in_range"):
+        return f"{100.0 * value:.1f} %"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 def _sentence_case(text):

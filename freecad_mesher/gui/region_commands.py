@@ -46,6 +46,8 @@ class _MeshSetupCommand:
                                  f"[(App.ActiveDocument.{part.Name}, {tuple(kept)!r})]")
         FreeCADGui.doCommand("App.ActiveDocument.recompute()")
         document.commitTransaction()
+        if not kept and part.ViewObject is not None:
+            part.ViewObject.Visibility = True  # FEM's panel picks on the part, which the mesh hid
         FreeCADGui.doCommand(f"Gui.ActiveDocument.setEdit({self.variable}.Name)")
 
 
