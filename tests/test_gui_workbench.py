@@ -177,7 +177,8 @@ def test_anisotropic_command_says_what_it_can_do(gui_run):
     else:
         assert_checks(gui_run, "anisotropic: the command says the mesher is not in this build",
                       "anisotropic: the command made nothing",
-                      "anisotropic: Apply says the mesher is not in this build and meshes nothing")
+                      "anisotropic: Apply says the mesher is not in this build and meshes nothing",
+                      "anisotropic: OK does not keep a mesher this build lacks")
     assert_checks(gui_run, "anisotropic: metric inputs hidden for the interleaved mesher",
                   "anisotropic: metric inputs shown, sizes along X, Y, Z",
                   "anisotropic: Cancel leaves the mesh object as it was")

@@ -96,6 +96,8 @@ class MeshTaskPanel:
         if self.running:
             self.log("Still meshing: press Stop, or wait until it is done.", _ERROR_COLOR)
             return False
+        if self.refused_unavailable_mesher():  # kept, a script's remesh would mesh isotropically
+            return False
         try:
             changed = self.changed_values()
         except InvalidParameterError as error:
@@ -197,6 +199,14 @@ class MeshTaskPanel:
             if obj.isDerivedFrom("Fem::FemResultObject"):
                 combo.addItem(obj.Label, obj.Name)
 
+    def refused_unavailable_mesher(self):
+        """True (and said in the panel) when the anisotropic mesher is chosen but not in this build."""
+        if self.form.algorithm.currentText() != "Anisotropic" or anisotropic.anisotropic_mesher_available():
+            return False
+        self.set_status("Not meshed: no anisotropic mesher in this build.")
+        self.log(anisotropic.UNAVAILABLE_MESSAGE, _ERROR_COLOR)
+        return True
+
     def choose_algorithm(self, name):
         self.form.algorithm.setCurrentIndex(self.form.algorithm.findText(name))
 
@@ -251,9 +261,7 @@ class MeshTaskPanel:
             return
         self.form.log.clear()
         self._last_logged = {}
-        if self.form.algorithm.currentText() == "Anisotropic" and not anisotropic.anisotropic_mesher_available():
-            self.set_status("Not meshed: no anisotropic mesher in this build.")
-            self.log(anisotropic.UNAVAILABLE_MESSAGE, _ERROR_COLOR)
+        if self.refused_unavailable_mesher():
             return
         try:
             changed = self.changed_values()

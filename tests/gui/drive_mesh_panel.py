@@ -313,6 +313,10 @@ def check_anisotropic(driver, window, document, box, mesh, counts):
         driver.check("anisotropic: Apply says the mesher is not in this build and meshes nothing",
                      "not available in this build" in log_text and mesh.Algorithm == "Interleaved"
                      and mesh.FemMesh.VolumeCount == counts["volumes"], [log_text[-300:], mesh.Algorithm])
+        task_button(window, Buttons.Ok).click()
+        driver.spin(0.3)
+        driver.check("anisotropic: OK does not keep a mesher this build lacks",
+                     FreeCADGui.Control.activeDialog() and mesh.Algorithm == "Interleaved", mesh.Algorithm)
     driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel_anisotropic.png")
     task_button(window, Buttons.Cancel).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
