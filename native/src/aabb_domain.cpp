@@ -5,7 +5,7 @@
 
 namespace fcm {
 
-AabbDomain::AabbDomain(const Psc& psc) : psc_(psc), surface_(make_surface_mesh(psc)) {
+AabbDomain::AabbDomain(const Psc& psc) : psc_(psc) {
   for (const CreaseChain& chain : psc.creases)
     for (std::size_t i = 1; i < chain.vertices.size(); ++i)
     {
@@ -23,7 +23,14 @@ AabbDomain::AabbDomain(const Psc& psc) : psc_(psc), surface_(make_surface_mesh(p
     part->triangles.push_back(psc.triangles[t]);
   }
   for (std::size_t s = 0; s < crease_segments_.size(); ++s) crease_parts_[crease_segment_ids_[s]].push_back(crease_segments_[s]);
-  side_of_ = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(surface_);
+  for (const Shell& shell : psc.shells) {
+    auto subdomain = std::make_unique<Subdomain>();
+    subdomain->surface = make_surface_mesh(psc, shell);
+    subdomain->side_of = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(subdomain->surface);
+    for (const auto& tri : shell.triangles)
+      for (int v : tri) subdomain->bbox += psc.points[v].bbox();
+    subdomains_.push_back(std::move(subdomain));
+  }
   for (const Point& p : psc.points) bbox_ += p.bbox();
   double diagonal = std::sqrt(CGAL::square(bbox_.xmax() - bbox_.xmin()) + CGAL::square(bbox_.ymax() - bbox_.ymin()) +
                               CGAL::square(bbox_.zmax() - bbox_.zmin()));
@@ -69,9 +76,13 @@ bool AabbDomain::patch_is_curved(int patch) const {
   return it != patches_.end() && it->second->curved;
 }
 
-bool AabbDomain::is_inside(const Point& p) const {
-  if (!CGAL::do_overlap(bbox_, p.bbox())) return false;
-  return (*side_of_)(p) == CGAL::ON_BOUNDED_SIDE;
+int AabbDomain::subdomain_at(const Point& p) const {
+  for (std::size_t s = 0; s < subdomains_.size(); ++s) {
+    const Subdomain& subdomain = *subdomains_[s];
+    if (CGAL::do_overlap(subdomain.bbox, p.bbox()) && (*subdomain.side_of)(p) == CGAL::ON_BOUNDED_SIDE)
+      return static_cast<int>(s) + 1;
+  }
+  return 0;
 }
 
 template <class Query>

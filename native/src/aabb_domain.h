@@ -21,7 +21,9 @@ class AabbDomain {
  public:
   explicit AabbDomain(const Psc& psc);
 
-  bool is_inside(const Point& p) const;  // strictly inside the closed surface
+  // The subdomain (solid index, 1-based) strictly containing p, 0 outside every solid.
+  int subdomain_at(const Point& p) const;
+  bool is_inside(const Point& p) const { return subdomain_at(p) > 0; }
   // All intersections of a dual (power) edge with the surface; coplanar overlaps give both ends.
   void intersect(const Segment& s, std::vector<SurfaceHit>& hits) const;
   void intersect(const Ray& r, std::vector<SurfaceHit>& hits) const;
@@ -52,8 +54,13 @@ class AabbDomain {
   std::vector<int> crease_segment_ids_;
   TriangleTree triangle_tree_;
   SegmentTree crease_tree_;
-  SurfaceMesh surface_;
-  std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side_of_;
+  // One inside test per subdomain, over its own closed shell.
+  struct Subdomain {
+    SurfaceMesh surface;
+    std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side_of;
+    CGAL::Bbox_3 bbox;
+  };
+  std::vector<std::unique_ptr<Subdomain>> subdomains_;
   CGAL::Bbox_3 bbox_;
   struct PatchPart {
     std::vector<Triangle> triangles;

@@ -2,12 +2,113 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "fcm/input_error.h"
 
 namespace fcm {
 namespace {
 // 6 x volume / longest edge^3 is 0.71 for the regular tetrahedron; below this a cell is flat.
 constexpr double kFlatVolume = 1e-3;
+
+const char* kind_name(LocalSize::Kind kind) {
+  switch (kind) {
+    case LocalSize::Kind::solid: return "Solid";
+    case LocalSize::Kind::face: return "Face";
+    case LocalSize::Kind::edge: return "Edge";
+    case LocalSize::Kind::vertex: return "Vertex";
+  }
+  return "?";
+}
+
+[[noreturn]] void parameter_error(const std::string& message) {
+  throw InputError(InputErrorKind::parameter, message);
+}
+
+// sizes[index] = min(sizes[index], size), growing the table with `fill`.
+void lower(std::vector<double>& sizes, int index, double size, double fill) {
+  if (static_cast<std::size_t>(index) >= sizes.size()) sizes.resize(index + 1, fill);
+  sizes[index] = std::min(sizes[index], size);
+}
 }  // namespace
+
+std::vector<LocalSize> read_local_sizes(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) parameter_error("--local-sizes: cannot open '" + path + "'");
+  std::vector<LocalSize> regions;
+  std::string line;
+  for (int number = 1; std::getline(file, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream fields(line);
+    std::string kind;
+    if (!(fields >> kind)) continue;
+    LocalSize region;
+    std::string rest;
+    if (!(fields >> region.index >> region.size) || (fields >> rest))
+      parameter_error(path + ":" + std::to_string(number) + ": expected 'Solid|Face|Edge|Vertex INDEX SIZE'");
+    if (kind == "Solid") region.kind = LocalSize::Kind::solid;
+    else if (kind == "Face") region.kind = LocalSize::Kind::face;
+    else if (kind == "Edge") region.kind = LocalSize::Kind::edge;
+    else if (kind == "Vertex") region.kind = LocalSize::Kind::vertex;
+    else parameter_error(path + ":" + std::to_string(number) + ": unknown entity kind '" + kind + "'");
+    regions.push_back(region);
+  }
+  return regions;
+}
+
+SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions) : max_size_(max_size) {
+  // Requested sizes per entity, validated against what the PSC has.
+  std::set<int> corner_refs;
+  for (int c : psc.corners) corner_refs.insert(psc.point_refs[c]);
+  std::vector<double> solid, face, edge, vertex;
+  for (const LocalSize& r : regions) {
+    std::string name = std::string(kind_name(r.kind)) + std::to_string(r.index);
+    if (!(std::isfinite(r.size) && r.size > 0)) parameter_error("local size of " + name + " must be positive");
+    bool exists = false;
+    switch (r.kind) {
+      case LocalSize::Kind::solid:
+        exists = r.index >= 1 && r.index <= psc.subdomain_count();
+        if (exists) lower(solid, r.index, r.size, max_size);
+        break;
+      case LocalSize::Kind::face:
+        exists = psc.patch_sides.count(r.index) > 0;
+        if (exists) lower(face, r.index, r.size, max_size);
+        break;
+      case LocalSize::Kind::edge:
+        for (const CreaseChain& chain : psc.creases) exists = exists || chain.crease_id == r.index;
+        if (exists) lower(edge, r.index, r.size, max_size);
+        break;
+      case LocalSize::Kind::vertex:
+        exists = r.index > 0 && corner_refs.count(r.index) > 0;
+        if (exists) lower(vertex, r.index, r.size, max_size);
+        break;
+    }
+    if (!exists) parameter_error("local size for " + name + ": the input has no " + name);
+  }
+  auto get = [&](const std::vector<double>& sizes, int index) {
+    return index >= 0 && static_cast<std::size_t>(index) < sizes.size() ? sizes[index] : max_size;
+  };
+  smallest_ = max_size;
+  for (int s = 1; s <= psc.subdomain_count(); ++s) lower(by_subdomain_, s, get(solid, s), max_size);
+  for (const auto& [patch, sides] : psc.patch_sides) {
+    double size = std::min({get(face, patch), cell(sides.inner), cell(sides.outer)});
+    lower(by_patch_, patch, size, max_size);
+  }
+  for (const CreaseChain& chain : psc.creases) {
+    double size = get(edge, chain.crease_id);
+    for (int patch : psc.patches_of_crease(chain.crease_id)) size = std::min(size, facet(patch));
+    lower(by_crease_, chain.crease_id, size, max_size);
+  }
+  for (int c : psc.corners) {
+    double size = get(vertex, psc.point_refs[c]);
+    for (int patch : psc.patches_of_vertex(c)) size = std::min(size, facet(patch));
+    lower(by_corner_, c, size, max_size);
+  }
+  for (const auto* sizes : {&by_subdomain_, &by_patch_, &by_crease_, &by_corner_})
+    for (double size : *sizes) smallest_ = std::min(smallest_, size);
+}
 
 Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
   const FacetInfo& facet = c->info().facets[i];
@@ -24,7 +125,7 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
   for (VertexHandle vh : v) topology_ok = topology_ok && rd.vertex_on_patch(vh, facet.patch);
   if (!topology_ok) {
     result.defect = Defect::topology;
-  } else if (longest2 > CGAL::square(criteria.max_size)) {
+  } else if (longest2 > CGAL::square(criteria.sizes.facet(facet.patch))) {
     result.defect = Defect::size;
   } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * result.shortest_edge)) {
     // Radius of the surface Delaunay ball, not of the triangle: it is the distance at which the
@@ -95,7 +196,7 @@ Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, C
   double volume6 = std::abs(CGAL::determinant(position(c->vertex(1)) - position(c->vertex(0)),
                                               position(c->vertex(2)) - position(c->vertex(0)),
                                               position(c->vertex(3)) - position(c->vertex(0))));
-  if (info.has_far_vertex || longest2 > CGAL::square(criteria.max_size))
+  if (info.has_far_vertex || longest2 > CGAL::square(criteria.sizes.cell(info.subdomain)))
     result.defect = Defect::size;
   else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
     result.defect = Defect::shape;

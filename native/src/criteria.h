@@ -1,9 +1,36 @@
 #pragma once
 // Bad-element tests of paper 2.2 / 2.4.1 for restricted facets and restricted cells.
+#include <vector>
+
+#include "fcm/mesher.h"
 #include "geometry_types.h"
+#include "psc.h"
 #include "restricted_delaunay.h"
 
 namespace fcm {
+
+// The maximum edge length on every feature, from max_size and the mesh regions. A size reaches
+// down the dimensions: a solid's size bounds its cells, the facets of its patches, their creases
+// and corners; a face's bounds its facets, creases and corners; an edge's its crease and ends.
+class SizeField {
+ public:
+  SizeField() = default;
+  // Throws InputError(parameter) for a region naming an entity the PSC does not have.
+  SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions);
+
+  double cell(int subdomain) const { return lookup(by_subdomain_, subdomain); }
+  double facet(int patch) const { return lookup(by_patch_, patch); }
+  double crease(int crease_id) const { return lookup(by_crease_, crease_id); }
+  double corner(int psc_vertex) const { return lookup(by_corner_, psc_vertex); }
+  double smallest() const { return smallest_; }
+
+ private:
+  double lookup(const std::vector<double>& sizes, int index) const {
+    return index >= 0 && static_cast<std::size_t>(index) < sizes.size() ? sizes[index] : max_size_;
+  }
+  double max_size_ = HUGE_VAL, smallest_ = HUGE_VAL;
+  std::vector<double> by_subdomain_, by_patch_, by_crease_, by_corner_;
+};
 
 struct Criteria {
   double max_size;
@@ -11,6 +38,7 @@ struct Criteria {
   double facet_distance;
   double facet_radius_edge;
   double cell_radius_edge;
+  SizeField sizes;  // local max sizes; max_size where no region applies
 };
 
 enum class Defect { none, size, approximation, shape, topology, flat, cap };

@@ -69,7 +69,8 @@ struct FacetInfo {
 
 struct CellInfo {
   std::uint64_t id = 0;    // 0 = fresh cell whose cache is not filled yet
-  bool inside = false;     // orthocenter inside the domain: a restricted cell
+  bool inside = false;     // orthocenter inside the domain (subdomain > 0): a restricted cell
+  int subdomain = 0;       // solid (1-based) holding the orthocenter, 0 outside
   bool has_far_vertex = false;
   Point orthocenter;       // weighted circumcenter, the dual power vertex
   std::array<FacetInfo, 4> facets;

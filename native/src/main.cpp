@@ -21,6 +21,7 @@ const char* kUsage =
     "               [--facet-radius-edge R] [--radius-edge-ratio R] [--seed N] [--max-vertices N]\n"
     "               [--mode refine|refine-then-optimize|interleaved] [--nodt-iterations N]\n"
     "               [--sliver-bound DEG] [--perturbation-tries N] [--lock-interval MIN,MAX]\n"
+    "               [--local-sizes FILE]   (lines 'Solid|Face|Edge|Vertex INDEX SIZE')\n"
     "       fcm-tet --validate INPUT.mesh\n"
     "       fcm-tet --version\n";
 
@@ -103,6 +104,8 @@ CommandLine parse(int argc, char** argv) {
       if (comma == std::string::npos) parameter_error("--lock-interval expects MIN,MAX in degrees, got '" + text + "'");
       cl.parameters.lock_min_dihedral = parse_number(arg, text.substr(0, comma).c_str());
       cl.parameters.lock_max_dihedral = parse_number(arg, text.substr(comma + 1).c_str());
+    } else if (arg == "--local-sizes") {
+      cl.parameters.local_sizes = fcm::read_local_sizes(value());
     } else if (arg == "--help" || arg == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(kSuccess);
@@ -150,10 +153,10 @@ int report_error(const char* kind, const std::string& message, int code) {
 int run(int argc, char** argv) {
   CommandLine cl = parse(argc, argv);
   if (cl.version) {
-    std::printf("fcm-tet %s exchange=1\n", FCM_VERSION);
+    std::printf("fcm-tet %s exchange=2\n", FCM_VERSION);
     return kSuccess;
   }
-  if (!cl.validate_only) cl.parameters = fcm::resolve_parameters(cl.parameters);  // parameter errors before reading
+  if (!cl.validate_only) fcm::resolve_parameters(cl.parameters);  // parameter errors before reading
   print_progress("read", 0, 1, cl.files[0]);
   fcm::MeditMesh surface = fcm::read_medit(cl.files[0]);
   if (cl.validate_only) {

@@ -113,6 +113,18 @@ void read_indexed_section(Tokenizer& in, const char* section, int index_count, s
   }
 }
 
+// "patch inner outer" triples: ids, not vertex indices, so they stay as written (>= 0).
+void read_patch_subdomains(Tokenizer& in, std::vector<int>& triples) {
+  std::size_t count = in.next_count("PatchSubdomains", 3);
+  triples.reserve(triples.size() + 3 * count);
+  for (std::size_t e = 0; e < 3 * count; ++e) {
+    long long id = in.next_integer("PatchSubdomains");
+    if (id < 0 || id > std::numeric_limits<int>::max())
+      in.fail("patch or subdomain id " + std::to_string(id) + " out of range in section PatchSubdomains");
+    triples.push_back(static_cast<int>(id));
+  }
+}
+
 void check_indices(const Tokenizer& in, const std::vector<int>& indices, std::size_t vertex_count,
                    const char* section) {
   for (int index : indices)
@@ -163,6 +175,8 @@ MeditMesh parse_medit(const std::string& text, const std::string& source_name) {
       read_indexed_section(in, "Tetrahedra", 4, mesh.tetrahedra, &mesh.tetrahedron_refs);
     } else if (keyword == "corners") {
       read_indexed_section(in, "Corners", 1, mesh.corners, nullptr);
+    } else if (keyword == "patchsubdomains") {
+      read_patch_subdomains(in, mesh.patch_subdomains);
     } else if (keyword == "end") {
       seen_end = true;
       break;
@@ -205,6 +219,12 @@ void write_medit(const std::string& path, const MeditMesh& mesh) {
   write_section(out, "Triangles", mesh.triangles, &mesh.triangle_refs, 3);
   write_section(out, "Edges", mesh.edges, &mesh.edge_refs, 2);
   write_section(out, "Corners", mesh.corners, nullptr, 1);
+  if (!mesh.patch_subdomains.empty()) {
+    std::fprintf(out, "PatchSubdomains\n%zu\n", mesh.patch_subdomain_count());
+    for (std::size_t e = 0; e < mesh.patch_subdomain_count(); ++e)
+      std::fprintf(out, "%d %d %d\n", mesh.patch_subdomains[3 * e], mesh.patch_subdomains[3 * e + 1],
+                   mesh.patch_subdomains[3 * e + 2]);
+  }
   std::fprintf(out, "End\n");
   bool failed = std::ferror(out) != 0;
   if (std::fclose(out) != 0 || failed) throw InputError(InputErrorKind::file, "error while writing '" + path + "'");

@@ -65,18 +65,18 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
   return p;
 }
 
-// Final vertex count of the triangulation, for progress bars only: 6 vertices per max-size cube
-// of enclosed volume, half the PSC vertex count for the surface, 100 for the far box and the
+// Final vertex count of the triangulation, for progress bars only: 6 vertices per local-size cube
+// of each solid's volume, half the PSC vertex count for the surface, 100 for the far box and the
 // protection (bracket at 4: estimate 4048, final 3896).
-long estimate_vertex_count(const MeditMesh& surface, double max_size) {
-  double volume = 0;
-  for (std::size_t t = 0; t + 2 < surface.triangles.size(); t += 3) {
-    const double* a = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t])];
-    const double* b = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t + 1])];
-    const double* c = &surface.points[3 * static_cast<std::size_t>(surface.triangles[t + 2])];
-    volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+long estimate_vertex_count(const Psc& psc, const SizeField& sizes) {
+  double estimate = 0.5 * psc.points.size() + 100;
+  for (const Shell& shell : psc.shells) {
+    double volume6 = 0;
+    for (const auto& tri : shell.triangles)
+      volume6 += CGAL::scalar_product(psc.points[tri[0]] - CGAL::ORIGIN,
+                                      CGAL::cross_product(psc.points[tri[1]] - CGAL::ORIGIN, psc.points[tri[2]] - CGAL::ORIGIN));
+    estimate += std::abs(volume6) / std::pow(sizes.cell(shell.subdomain), 3);
   }
-  double estimate = 6 * std::abs(volume) / (max_size * max_size * max_size) + 0.5 * surface.point_refs.size() + 100;
   return estimate < 1e15 ? static_cast<long>(estimate) : static_cast<long>(1e15);
 }
 
@@ -84,6 +84,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
                                      const ProgressCallback& progress) {
   using Clock = std::chrono::steady_clock;
   MeshParameters parameters = resolve_parameters(requested);
+  const bool default_min_size = requested.min_size == 0;
   MeshResult result;
   Statistics& stats = result.statistics;
   auto start = Clock::now(), stage = start;
@@ -98,19 +99,23 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   stats.set("psc_triangles", static_cast<double>(psc.triangles.size()));
   stats.set("psc_creases", static_cast<double>(psc.creases.size()));
   stats.set("psc_corners", static_cast<double>(psc.corners.size()));
+  stats.set("psc_subdomains", static_cast<double>(psc.subdomain_count()));
+  SizeField sizes(psc, parameters.max_size, parameters.local_sizes);
+  // The min-size guard follows the finest region unless it was given.
+  if (default_min_size) parameters.min_size = sizes.smallest() / 50;
   lap("validate");
 
   progress("initialize", 0, 1, "AABB trees and crease protection");
   AabbDomain domain(psc);
-  CreaseProtection protection(psc, domain, parameters.max_size, parameters.min_size, parameters.facet_distance);
+  CreaseProtection protection(psc, domain, sizes, parameters.min_size, parameters.facet_distance);
   RestrictedDelaunay rd(domain);
   initialize_mesh(rd, protection, parameters.max_size);
   lap("initialize");
 
   Criteria criteria{parameters.max_size, parameters.min_size, parameters.facet_distance, parameters.facet_radius_edge,
-                    parameters.radius_edge_ratio};
+                    parameters.radius_edge_ratio, sizes};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
-  refinement.set_estimated_vertices(estimate_vertex_count(surface, parameters.max_size));
+  refinement.set_estimated_vertices(estimate_vertex_count(psc, sizes));
   auto refine_progress = [&](const std::string& text) {
     long done = static_cast<long>(rd.number_of_vertices());
     progress("refine", done, refinement.progress_total(done), text);

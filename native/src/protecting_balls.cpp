@@ -37,9 +37,9 @@ double shortest_adjacent_segment(const CreaseProtection::Chain& chain, std::size
 double distance(const Point& a, const Point& b) { return std::sqrt(CGAL::squared_distance(a, b)); }
 }  // namespace
 
-CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, double max_size, double min_size,
+CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, double min_size,
                                    double max_chord_error)
-    : psc_(psc), domain_(domain), max_size_(max_size), min_size_(min_size), max_chord_error_(max_chord_error) {
+    : psc_(psc), domain_(domain), sizes_(sizes), min_size_(min_size), max_chord_error_(max_chord_error) {
   corner_ball_of_vertex_.assign(psc.points.size(), -1);
   corner_creases_.assign(psc.points.size(), {});
   for (int c : psc.corners) {
@@ -57,7 +57,7 @@ CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, dou
     chains_.push_back(chain);
     double length = crease.length();
     bool loop = crease.vertices.front() == crease.vertices.back();
-    int segments = std::max(static_cast<int>(std::ceil(length / max_size - 1e-9)), loop ? 4 : 1);
+    int segments = std::max(static_cast<int>(std::ceil(length / sizes.crease(crease.crease_id) - 1e-9)), loop ? 4 : 1);
     int first = crease.has_corner_ends ? corner_ball_of_vertex_[crease.vertices.front()]
                                        : add_crease_ball(static_cast<int>(i), 0.0);
     int last = crease.has_corner_ends ? corner_ball_of_vertex_[crease.vertices.back()] : first;
@@ -115,6 +115,14 @@ double CreaseProtection::chord_error(int chain, int k) const {
   return error;
 }
 
+double CreaseProtection::segment_size(int chain, int k) const {
+  const Chain& c = chains_[chain];
+  double size = sizes_.crease(c.crease_id);
+  for (int ball : {c.balls[k], c.balls[k + 1]})
+    if (balls_[ball].dimension == VertexDimension::corner) size = std::min(size, sizes_.corner(balls_[ball].feature));
+  return size;
+}
+
 bool CreaseProtection::adjacent(int a, int b) const {
   const std::vector<int>& n = neighbours_[a];
   return a == b || std::find(n.begin(), n.end(), b) != n.end();
@@ -141,7 +149,8 @@ void CreaseProtection::compute_radii() {
     // A corner ball reaches almost to its nearest neighbour: where creases meet at an acute
     // angle, the first samples must stay small (they face each other), and a large corner ball
     // still overlaps them.
-    double r = neighbours_[i].empty() ? 0.5 * max_size_
+    double own_size = corner ? sizes_.corner(ball.feature) : sizes_.crease(ball.feature);
+    double r = neighbours_[i].empty() ? 0.5 * own_size
                : corner               ? kCornerReach * shortest
                                       : kSpacingToRadius * longest;
     const std::vector<int>& own_patches =
@@ -215,7 +224,7 @@ std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
       const ProtectingBall& a = balls_[chain.balls[k]];
       const ProtectingBall& b = balls_[chain.balls[k + 1]];
       double length = chain.arc[k + 1] - chain.arc[k];
-      bool needed = length > max_size_ * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) ||
+      bool needed = length > segment_size(static_cast<int>(i), static_cast<int>(k)) * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) ||
                     a.radius + b.radius < kMinimalOverlap * distance(a.center, b.center) ||
                     chord_error(static_cast<int>(i), static_cast<int>(k)) > max_chord_error_;
       if (!needed) continue;
@@ -252,7 +261,7 @@ std::vector<int> CreaseProtection::apply_splits(std::vector<std::pair<int, int>>
   std::vector<int> changed;
   for (std::size_t i = 0; i < balls_.size(); ++i)
     if (i >= before.size() || before[i].first != balls_[i].center ||
-        std::abs(before[i].second - balls_[i].radius) > 1e-12 * max_size_)
+        std::abs(before[i].second - balls_[i].radius) > 1e-12 * sizes_.smallest())
       changed.push_back(static_cast<int>(i));
   return changed;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "aabb_domain.h"
+#include "criteria.h"
 #include "geometry_types.h"
 #include "psc.h"
 
@@ -20,7 +21,9 @@ struct ProtectingBall {
 
 class CreaseProtection {
  public:
-  CreaseProtection(const Psc& psc, const AabbDomain& domain, double max_size, double min_size, double max_chord_error);
+  // Segments are at most sizes.crease(id) long, and sizes.corner(v) next to a corner v.
+  CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, double min_size,
+                   double max_chord_error);
 
   const std::vector<ProtectingBall>& balls() const { return balls_; }
   void set_vertex(int ball, VertexHandle v) { balls_[ball].vertex = v; }
@@ -56,11 +59,13 @@ class CreaseProtection {
   std::vector<std::pair<int, int>> splits_needed();
   std::vector<int> apply_splits(std::vector<std::pair<int, int>> splits);
   double chord_error(int chain, int k) const;
+  double segment_size(int chain, int k) const;  // the longest segment k of `chain` may be
   bool adjacent(int a, int b) const;
 
   const Psc& psc_;
   const AabbDomain& domain_;
-  double max_size_, min_size_, max_chord_error_;
+  const SizeField& sizes_;
+  double min_size_, max_chord_error_;
   std::vector<ProtectingBall> balls_;
   std::vector<Chain> chains_;
   std::vector<int> corner_ball_of_vertex_;           // PSC vertex -> ball, -1 if not a corner

@@ -1,4 +1,5 @@
-// Builds the OpenMesh representation of the PSC and chains tagged edges into crease polylines.
+// Builds the PSC: patch sides and shells, the surface edge adjacency with crease tags, vertex
+// kinds, and the crease polylines.
 #include "psc.h"
 
 #include <algorithm>
@@ -24,51 +25,112 @@ namespace {
 }
 }  // namespace
 
+std::map<int, PatchSides> read_patch_sides(const MeditMesh& input) {
+  std::map<int, PatchSides> sides;
+  std::set<int> patches(input.triangle_refs.begin(), input.triangle_refs.end());
+  if (input.patch_subdomains.empty()) {
+    for (int patch : patches) sides[patch] = PatchSides{1, 0};
+    return sides;
+  }
+  for (std::size_t e = 0; e < input.patch_subdomain_count(); ++e) {
+    int patch = input.patch_subdomains[3 * e];
+    PatchSides s{input.patch_subdomains[3 * e + 1], input.patch_subdomains[3 * e + 2]};
+    if (s.inner == s.outer)
+      geometry_error(face_name(patch) + " has subdomain " + std::to_string(s.inner) +
+                     " on both sides (PatchSubdomains); a patch separates two different subdomains");
+    if (!sides.emplace(patch, s).second) geometry_error(face_name(patch) + " is listed twice in PatchSubdomains");
+  }
+  int highest = 0;
+  std::set<int> used;
+  for (int patch : patches) {
+    auto it = sides.find(patch);
+    if (it == sides.end()) geometry_error(face_name(patch) + " has triangles but no entry in PatchSubdomains");
+    for (int s : {it->second.inner, it->second.outer})
+      if (s > 0) used.insert(s), highest = std::max(highest, s);
+  }
+  for (int s = 1; s <= highest; ++s)
+    if (!used.count(s))
+      geometry_error(solid_name(s) + " has no patch in PatchSubdomains (subdomains must be numbered 1.." +
+                     std::to_string(highest) + ")");
+  return sides;
+}
+
+std::vector<Shell> make_shells(const MeditMesh& input, const std::map<int, PatchSides>& sides) {
+  int count = 0;
+  for (const auto& [patch, s] : sides) count = std::max({count, s.inner, s.outer});
+  std::vector<Shell> shells(count);
+  for (int s = 0; s < count; ++s) shells[s].subdomain = s + 1;
+  for (std::size_t t = 0; t < input.triangle_count(); ++t) {
+    auto it = sides.find(input.triangle_refs[t]);
+    if (it == sides.end()) continue;  // untagged: reported by validation
+    const int* v = &input.triangles[3 * t];
+    if (it->second.inner > 0) {
+      shells[it->second.inner - 1].triangle_index.push_back(static_cast<int>(t));
+      shells[it->second.inner - 1].triangles.push_back({v[0], v[1], v[2]});
+    }
+    if (it->second.outer > 0) {  // seen from the outer subdomain the normal points inward: flip
+      shells[it->second.outer - 1].triangle_index.push_back(static_cast<int>(t));
+      shells[it->second.outer - 1].triangles.push_back({v[0], v[2], v[1]});
+    }
+  }
+  return shells;
+}
+
 Psc::Psc(const MeditMesh& input) {
-  mesh.add_property(patch_id);
-  mesh.add_property(crease_id);
-  mesh.add_property(vertex_kind);
   std::size_t n = input.vertex_count();
   points.reserve(n);
   for (std::size_t v = 0; v < n; ++v) {
     const double* p = &input.points[3 * v];
     points.emplace_back(p[0], p[1], p[2]);
-    mesh.add_vertex(PscMesh::Point(p[0], p[1], p[2]));
   }
   point_refs = input.point_refs;
+  patch_sides = read_patch_sides(input);
+  shells = make_shells(input, patch_sides);
   for (std::size_t t = 0; t < input.triangle_count(); ++t) {
     const int* tri = &input.triangles[3 * t];
-    auto face = mesh.add_face(mesh.vertex_handle(tri[0]), mesh.vertex_handle(tri[1]), mesh.vertex_handle(tri[2]));
-    if (!face.is_valid())
-      geometry_error("triangle " + std::to_string(t + 1) + " of " + face_name(input.triangle_refs[t]) +
-                     " makes the surface non-manifold");
-    mesh.property(patch_id, face) = input.triangle_refs[t];
+    triangle_vertices.push_back({tri[0], tri[1], tri[2]});
     triangles.emplace_back(points[tri[0]], points[tri[1]], points[tri[2]]);
     triangle_patch.push_back(input.triangle_refs[t]);
+    for (int k = 0; k < 3; ++k) edges_[edge_key(tri[k], tri[(k + 1) % 3])].triangles.push_back(static_cast<int>(t));
   }
   tag_creases(input);
   classify_vertices(input);
   chain_creases();
 }
 
+std::vector<int> Psc::subdomains_of_patches(const std::vector<int>& patches) const {
+  std::vector<int> result;
+  for (int patch : patches) {
+    auto it = patch_sides.find(patch);
+    if (it == patch_sides.end()) continue;
+    for (int s : {it->second.inner, it->second.outer})
+      if (s > 0) result.push_back(s);
+  }
+  std::sort(result.begin(), result.end());
+  result.erase(std::unique(result.begin(), result.end()), result.end());
+  return result;
+}
+
 void Psc::tag_creases(const MeditMesh& input) {
-  for (auto e : mesh.edges()) mesh.property(crease_id, e) = 0;
+  crease_neighbours_.assign(points.size(), {});
   for (std::size_t e = 0; e < input.edge_count(); ++e) {
     int a = input.edges[2 * e], b = input.edges[2 * e + 1];
     int id = input.edge_refs[e];
     if (id <= 0) geometry_error("crease segment " + std::to_string(e + 1) + " has no edge tag (ref " + std::to_string(id) + ")");
-    auto h = mesh.find_halfedge(mesh.vertex_handle(a), mesh.vertex_handle(b));
-    if (!h.is_valid())
+    auto it = edges_.find(edge_key(a, b));
+    if (a == b || it == edges_.end())
       geometry_error(edge_name(id) + " segment (" + std::to_string(a + 1) + " " + std::to_string(b + 1) +
                      ") is not an edge of the surface");
-    int& tag = mesh.property(crease_id, mesh.edge_handle(h));
-    if (tag != 0 && tag != id)
+    int& tag = it->second.crease;
+    if (tag == id) continue;  // listed twice
+    if (tag != 0)
       geometry_error("surface edge (" + std::to_string(a + 1) + " " + std::to_string(b + 1) + ") is tagged both " +
                      edge_name(tag) + " and " + edge_name(id));
     tag = id;
+    crease_neighbours_[a].emplace_back(b, id);
+    crease_neighbours_[b].emplace_back(a, id);
     std::vector<int>& patches = crease_patches_[id];
-    for (auto side : {h, mesh.opposite_halfedge_handle(h)})
-      patches.push_back(mesh.property(patch_id, mesh.face_handle(side)));
+    for (int t : it->second.triangles) patches.push_back(triangle_patch[t]);
   }
   for (auto& [id, patches] : crease_patches_) {
     std::sort(patches.begin(), patches.end());
@@ -79,23 +141,19 @@ void Psc::tag_creases(const MeditMesh& input) {
 void Psc::classify_vertices(const MeditMesh& input) {
   std::set<int> corner_set(input.corners.begin(), input.corners.end());
   vertex_patches_.assign(points.size(), {});
-  for (auto v : mesh.vertices()) {
+  for (std::size_t t = 0; t < triangle_vertices.size(); ++t)
+    for (int v : triangle_vertices[t]) vertex_patches_[v].push_back(triangle_patch[t]);
+  vertex_kind.assign(points.size(), PscVertexKind::patch);
+  for (std::size_t v = 0; v < points.size(); ++v) {
     std::set<int> incident_creases;
-    int crease_edges = 0;
-    for (auto e : mesh.ve_range(v)) {
-      int id = mesh.property(crease_id, e);
-      if (id != 0) {
-        ++crease_edges;
-        incident_creases.insert(id);
-      }
-    }
+    for (auto [other, id] : crease_neighbours_[v]) incident_creases.insert(id);
+    std::size_t crease_edges = crease_neighbours_[v].size();
     // Dart, corner and junction vertices are derived from the tags too, as in paper 2.1.
-    bool corner = corner_set.count(v.idx()) || (crease_edges != 0 && crease_edges != 2) || incident_creases.size() > 1;
-    PscVertexKind kind = corner ? PscVertexKind::corner : crease_edges ? PscVertexKind::crease : PscVertexKind::patch;
-    mesh.property(vertex_kind, v) = kind;
-    if (corner) corner_set.insert(v.idx());
-    std::vector<int>& patches = vertex_patches_[v.idx()];
-    for (auto f : mesh.vf_range(v)) patches.push_back(mesh.property(patch_id, f));
+    bool corner = corner_set.count(static_cast<int>(v)) || (crease_edges != 0 && crease_edges != 2) ||
+                  incident_creases.size() > 1;
+    vertex_kind[v] = corner ? PscVertexKind::corner : crease_edges ? PscVertexKind::crease : PscVertexKind::patch;
+    if (corner) corner_set.insert(static_cast<int>(v));
+    std::vector<int>& patches = vertex_patches_[v];
     std::sort(patches.begin(), patches.end());
     patches.erase(std::unique(patches.begin(), patches.end()), patches.end());
   }
@@ -103,53 +161,47 @@ void Psc::classify_vertices(const MeditMesh& input) {
 }
 
 void Psc::chain_creases() {
-  std::vector<char> visited(mesh.n_edges(), 0);
-  auto walk = [&](OpenMesh::VertexHandle start, OpenMesh::HalfedgeHandle first) {
+  std::set<EdgeKey> visited;
+  auto walk = [&](int start, int first, int id) {
     CreaseChain chain;
-    chain.crease_id = mesh.property(crease_id, mesh.edge_handle(first));
-    chain.vertices.push_back(start.idx());
+    chain.crease_id = id;
+    chain.vertices.push_back(start);
     chain.arc_length.push_back(0.0);
-    OpenMesh::HalfedgeHandle h = first;
-    while (h.is_valid()) {
-      visited[mesh.edge_handle(h).idx()] = 1;
-      auto to = mesh.to_vertex_handle(h);
-      chain.arc_length.push_back(chain.arc_length.back() +
-                                 std::sqrt(CGAL::squared_distance(points[chain.vertices.back()], points[to.idx()])));
-      chain.vertices.push_back(to.idx());
-      OpenMesh::HalfedgeHandle next;
-      if (mesh.property(vertex_kind, to) != PscVertexKind::corner)
-        for (auto out : mesh.voh_range(to))
-          if (!visited[mesh.edge_handle(out).idx()] && mesh.property(crease_id, mesh.edge_handle(out)) == chain.crease_id)
-            next = out;
-      h = next;
+    int from = start, to = first;
+    while (to >= 0) {
+      visited.insert(edge_key(from, to));
+      chain.arc_length.push_back(chain.arc_length.back() + std::sqrt(CGAL::squared_distance(points[from], points[to])));
+      chain.vertices.push_back(to);
+      int next = -1;
+      if (vertex_kind[to] != PscVertexKind::corner)
+        for (auto [w, crease] : crease_neighbours_[to])
+          if (crease == id && !visited.count(edge_key(to, w))) next = w;
+      from = to;
+      to = next;
     }
     return chain;
   };
   for (int c : corners)
-    for (auto out : mesh.voh_range(mesh.vertex_handle(c)))
-      if (!visited[mesh.edge_handle(out).idx()] && mesh.property(crease_id, mesh.edge_handle(out)) != 0)
-        creases.push_back(walk(mesh.vertex_handle(c), out));
+    for (auto [w, id] : crease_neighbours_[c])
+      if (!visited.count(edge_key(c, w))) creases.push_back(walk(c, w, id));
   // What remains are closed creases without a corner; start each at its lowest vertex index.
-  for (auto v : mesh.vertices())
-    for (auto out : mesh.voh_range(v))
-      if (!visited[mesh.edge_handle(out).idx()] && mesh.property(crease_id, mesh.edge_handle(out)) != 0) {
-        CreaseChain chain = walk(v, out);
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (auto [w, id] : crease_neighbours_[v])
+      if (!visited.count(edge_key(static_cast<int>(v), w))) {
+        CreaseChain chain = walk(static_cast<int>(v), w, id);
         chain.has_corner_ends = false;
         creases.push_back(std::move(chain));
       }
 }
 
-SurfaceMesh make_surface_mesh(const Psc& psc) {
+SurfaceMesh make_surface_mesh(const Psc& psc, const Shell& shell) {
   SurfaceMesh surface;
-  std::vector<SurfaceMesh::Vertex_index> vertices;
-  vertices.reserve(psc.points.size());
-  for (const Point& p : psc.points) vertices.push_back(surface.add_vertex(p));
-  for (auto f : psc.mesh.faces()) {
-    std::array<SurfaceMesh::Vertex_index, 3> corners;
-    int k = 0;
-    for (auto v : psc.mesh.fv_range(f)) corners[k++] = vertices[v.idx()];
-    surface.add_face(corners[0], corners[1], corners[2]);
-  }
+  std::vector<SurfaceMesh::Vertex_index> vertices(psc.points.size());
+  std::vector<char> used(psc.points.size(), 0);
+  for (const auto& tri : shell.triangles)
+    for (int v : tri)
+      if (!used[v]) used[v] = 1, vertices[v] = surface.add_vertex(psc.points[v]);
+  for (const auto& tri : shell.triangles) surface.add_face(vertices[tri[0]], vertices[tri[1]], vertices[tri[2]]);
   return surface;
 }
 

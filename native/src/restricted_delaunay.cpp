@@ -139,8 +139,8 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
   for (auto it = first; it != last; ++it)
     for (int i = 0; i < 4; ++i)
       if (!(*it)->info().facets[i].computed) compute_facet(*it, i);
-  // Inside flags: a cell whose dual edge to a neighbour of known side meets no surface triangle
-  // is on the neighbour's side (the surface is closed), which saves most ray-shooting tests; only
+  // Subdomains: a cell whose dual edge to a neighbour of known side meets no surface triangle
+  // is in the neighbour's subdomain (every shell is closed), which saves most ray-shooting tests; only
   // the cells left (dual edges crossing the surface all around) ask the domain.
   const std::size_t count = static_cast<std::size_t>(last - first);
   known_.assign(count, 0);
@@ -162,6 +162,7 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
       for (int i = 0; i < 4; ++i) {
         CellHandle n = c->neighbor(i);
         if (tr_.is_infinite(n) || c->info().facets[i].surface_hits != 0 || !is_known(n)) continue;
+        c->info().subdomain = n->info().subdomain;
         c->info().inside = n->info().inside;
         known_[c->info().id - first_id] = 1;
         progress = true;
@@ -171,7 +172,9 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
   }
   for (std::size_t k = 0; k < count; ++k) {
     CellHandle c = first[k];
-    if (!known_[c->info().id - first_id]) c->info().inside = domain_.is_inside(c->info().orthocenter);
+    if (known_[c->info().id - first_id]) continue;
+    c->info().subdomain = domain_.subdomain_at(c->info().orthocenter);
+    c->info().inside = c->info().subdomain > 0;
   }
 }
 

@@ -55,18 +55,25 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   auto index = [&](VertexHandle v) { return index_of.at(v->info().id); };
 
   long far_cells_inside = 0, unrestricted_boundary = 0, topology_violations = 0;
+  long interface_triangles = 0, wrong_subdomain_triangles = 0;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) {
     if (c->info().inside && c->info().has_far_vertex) ++far_cells_inside;
     if (!is_output_cell(c)) continue;
     std::array<VertexHandle, 4> v = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
     if (orientation_sign(position(v[0]), position(v[1]), position(v[2]), position(v[3])) < 0) std::swap(v[2], v[3]);
     for (VertexHandle vh : v) out.tetrahedra.push_back(index(vh));
-    out.tetrahedron_refs.push_back(1);
+    const int subdomain = c->info().subdomain;
+    out.tetrahedron_refs.push_back(subdomain);
 
     for (int i = 0; i < 4; ++i) {
-      if (is_output_cell(c->neighbor(i))) continue;
+      // A facet between two subdomains: the boundary (neighbour outside) or an interface, which
+      // the cell of the lower subdomain writes, so each interface triangle appears once.
+      CellHandle n = c->neighbor(i);
+      int other = is_output_cell(n) ? n->info().subdomain : 0;
+      if (other == subdomain || (other != 0 && other < subdomain)) continue;
+      interface_triangles += other != 0;
       std::array<VertexHandle, 3> f = {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
-      // Outward: the cell's own fourth vertex lies on the negative side.
+      // Out of this cell: its own fourth vertex lies on the negative side.
       if (orientation_sign(position(f[0]), position(f[1]), position(f[2]), position(c->vertex(i))) > 0)
         std::swap(f[1], f[2]);
       const FacetInfo& facet = c->info().facets[i];
@@ -80,7 +87,12 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
         out.triangles.push_back(index(vh));
         on_patch = on_patch && rd.vertex_on_patch(vh, patch);
       }
+      // The patch must separate exactly these two subdomains.
+      auto sides = psc.patch_sides.find(patch);
+      bool right_sides = sides != psc.patch_sides.end() &&
+                         std::minmax(sides->second.inner, sides->second.outer) == std::minmax(subdomain, other);
       topology_violations += !on_patch;
+      wrong_subdomain_triangles += !right_sides;
       out.triangle_refs.push_back(patch);
     }
   }
@@ -105,6 +117,8 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   statistics.set("corners", static_cast<double>(out.corners.size()));
   statistics.set("topology_violations", static_cast<double>(topology_violations));
   statistics.set("boundary_facets_not_restricted", static_cast<double>(unrestricted_boundary));
+  statistics.set("interface_triangles", static_cast<double>(interface_triangles));
+  statistics.set("subdomain_violations", static_cast<double>(wrong_subdomain_triangles));
   statistics.set("far_cells_inside", static_cast<double>(far_cells_inside));
   return out;
 }

@@ -1,6 +1,7 @@
 #pragma once
-// README output: inside cells as positively oriented tetrahedra, the facets between inside and
-// outside cells as outward boundary triangles with their patch, the protected crease edges, corners.
+// README output: inside cells as positively oriented tetrahedra with their subdomain, the facets
+// between cells of different subdomains (boundary: outward; interface: once, out of the lower
+// subdomain) with their patch, the protected crease edges, corners.
 #include "fcm/medit_mesh.h"
 #include "fcm/mesher.h"
 #include "protecting_balls.h"

@@ -31,6 +31,18 @@ fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps
 fcm_check(deterministic_seed cube --args "--max-size 2 --seed 7" --expect-stat "tets_dihedral_under_5=0")
 fcm_check(bad_mode cube --args "--max-size 2 --mode fast" --expect-exit 3 --expect-message "mode expects")
 fcm_check(limit_reached cube --args "--max-size 0.5 --max-vertices 100" --expect-exit 4 --expect-message "max-vertices")
+# Multi-solid parts: conforming interfaces, tets tagged per solid, creases shared by 3 and 4 patches,
+# a finer region in one solid.
+fcm_check(multi_two_boxes two_boxes --args "--max-size 2" --expect-stat "psc_subdomains=2" --expect-stat "subdomain_violations=0")
+fcm_check(multi_four_boxes four_boxes --args "--max-size 2" --expect-stat "subdomain_violations=0"
+          --expect-stat "crease_edges_missing=0" --expect-stat "min_dihedral>=10")
+fcm_check(multi_local_size two_boxes --args "--max-size 3 --local-sizes ${CMAKE_CURRENT_SOURCE_DIR}/data/two_boxes_sizes.txt"
+          --expect-stat "subdomain_violations=0" --expect-local-size "2,1.0,3.0")
+fcm_check(bad_local_size two_boxes --args "--max-size 3 --local-sizes ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sizes.txt"
+          --expect-exit 3 --expect-message "the input has no Solid7")
+fcm_check(bad_same_sides bad_same_sides --validate --expect-exit 2 --expect-message "Face6 has subdomain 1 on both sides")
+fcm_check(bad_interface_sides bad_interface_sides --validate --expect-exit 2
+          --expect-message "inconsistent orientation of Solid1")
 
 # Invalid PSC: exit 2, message names the face or edge.
 fcm_check(validate_cube cube --validate)

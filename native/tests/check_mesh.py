@@ -5,10 +5,14 @@ Valid input: exit 0, STATS present, tets positively oriented, volume within --to
 input surface's enclosed volume, boundary closed and outward (its signed volume matches),
 boundary refs = the input patch ids (each patch present), crease refs = input crease ids,
 topology_violations == 0, no orphan vertex.
+Multi-solid input (PatchSubdomains): per solid, the volume of its tets (ref = solid) matches its
+shell, the facets bounding its tets are exactly the output triangles of its patches (so the
+interfaces are conforming: one triangle, two solids, shared vertices), and no vertex is repeated.
 Invalid input: --expect-exit N and --expect-message TEXT (found on the ERROR line).
 """
 import argparse
 import json
+import math
 import subprocess
 import sys
 from collections import Counter
@@ -17,7 +21,7 @@ from collections import Counter
 def read_medit(path):
     tokens = open(path).read().split()
     sections, i = {}, 0
-    widths = {"Vertices": 4, "Triangles": 4, "Edges": 3, "Tetrahedra": 5, "Corners": 1}
+    widths = {"Vertices": 4, "Triangles": 4, "Edges": 3, "Tetrahedra": 5, "Corners": 1, "PatchSubdomains": 3}
     while i < len(tokens):
         key = tokens[i]
         i += 1
@@ -50,6 +54,51 @@ def surface_volume(points, triangles):
     return sum(det(o, points[a - 1], points[b - 1], points[c - 1]) for a, b, c, _ in triangles) / 6
 
 
+def check_subdomains(in_points, in_ints, points, tets, triangles, tolerance):
+    """Per-solid volumes and conforming interfaces; returns the number of interface triangles."""
+    sides = {p: (inner, outer) for p, inner, outer in in_ints["PatchSubdomains"]}
+    solids = sorted({s for pair in sides.values() for s in pair if s})
+    if sorted({t[4] for t in tets}) != solids:
+        fail("tet refs %s, expected the solids %s" % (sorted({t[4] for t in tets}), solids))
+    if len(set(points)) != len(points):
+        fail("%d duplicate vertices" % (len(points) - len(set(points))))
+    facet_owners = Counter()
+    for s in solids:
+        shell = [(a, b, c) if sides[r][0] == s else (a, c, b) for a, b, c, r in in_ints["Triangles"] if s in sides[r]]
+        expected = surface_volume(in_points, [t + (0,) for t in shell])
+        own = [t for t in tets if t[4] == s]
+        volume = sum(det(*(points[i - 1] for i in t[:4])) for t in own) / 6
+        if abs(volume - expected) > tolerance * expected:
+            fail("Solid%d: volume %.6g, expected %.6g" % (s, volume, expected))
+        faces = Counter()
+        for t in own:
+            for k in range(4):
+                faces[frozenset(t[:4]) - {t[k]}] += 1
+        bounding = {f for f, n in faces.items() if n == 1}
+        facet_owners.update(bounding)
+        written = {frozenset(t[:3]) for t in triangles if s in sides[t[3]]}
+        if bounding != written:
+            fail("Solid%d: %d bounding facets are not output triangles of its patches, %d triangles bound nothing"
+                 % (s, len(bounding - written), len(written - bounding)))
+    if any(n > 2 for n in facet_owners.values()):
+        fail("a facet bounds more than two solids")
+    return sum(1 for t in triangles if all(sides[t[3]]))
+
+
+def check_local_size(points, tets, solid, size, _other_size):
+    def lengths(t):
+        return [math.dist(points[t[a] - 1], points[t[b] - 1]) for a in range(4) for b in range(a + 1, 4)]
+    solid, size = int(solid), float(size)
+    inside = [e for t in tets if t[4] == solid for e in lengths(t)]
+    others = [e for t in tets if t[4] != solid for e in lengths(t)]
+    if max(inside) > size * (1 + 1e-9):
+        fail("Solid%d: longest edge %.4g above its local size %g" % (solid, max(inside), size))
+    if sum(others) / len(others) <= size:
+        fail("the other solids' mean edge %.4g is not above Solid%d's size %g" % (sum(others) / len(others), solid, size))
+    print("local size: Solid%d longest edge %.4g <= %g, others' mean edge %.4g"
+          % (solid, max(inside), size, sum(others) / len(others)))
+
+
 def fail(message):
     print("FAIL: " + message)
     sys.exit(1)
@@ -67,6 +116,8 @@ def main():
     ap.add_argument("--validate", action="store_true")
     ap.add_argument("--expect-stat", action="append", default=[],
                     help="KEY>=VALUE or KEY<=VALUE or KEY=VALUE on the STATS line, e.g. min_dihedral>=14")
+    ap.add_argument("--expect-local-size", default="",
+                    help="S,H,H_OTHER: every tet edge of solid S at most H, the other solids' mean edge above H")
     o = ap.parse_args()
 
     command = [o.fcm_tet] + (["--validate", o.input] if o.validate else [o.input, o.output]) + o.args.split()
@@ -108,6 +159,13 @@ def main():
     volumes = [det(*(points[i - 1] for i in t[:4])) / 6 for t in tets]
     if min(volumes) <= 0:
         fail("%d tetrahedra are not positively oriented" % sum(v <= 0 for v in volumes))
+    if "PatchSubdomains" in in_ints:
+        interfaces = check_subdomains(in_points, in_ints, points, tets, triangles, o.tolerance)
+        if o.expect_local_size:
+            check_local_size(points, tets, *o.expect_local_size.split(","))
+        print("ok: %d tets in %d solids, %d interface triangles, min dihedral %.2f, %.3f s"
+              % (len(tets), len({t[4] for t in tets}), interfaces, stats["min_dihedral"], stats["time_total"]))
+        return
     expected = surface_volume(in_points, in_ints["Triangles"])
     volume = sum(volumes)
     if abs(volume - expected) > o.tolerance * expected:

@@ -18,6 +18,7 @@ class Psc:
     def __init__(self):
         self.points, self.refs, self.index = [], [], {}
         self.triangles, self.edges, self.corners = [], [], []
+        self.patch_subdomains = []  # (patch, inner, outer) of a multi-solid part
 
     def vertex(self, x, y, z):
         key = (round(x, 9), round(y, 9), round(z, 9))
@@ -51,6 +52,9 @@ class Psc:
         out += ["Edges", str(len(self.edges))]
         out += ["%d %d %d" % (a + 1, b + 1, r) for a, b, r in self.edges]
         out += ["Corners", str(len(self.corners))] + [str(v + 1) for v in self.corners]
+        if self.patch_subdomains:
+            out += ["PatchSubdomains", str(len(self.patch_subdomains))]
+            out += ["%d %d %d" % entry for entry in self.patch_subdomains]
         return "\n".join(out + ["End", ""])
 
 
@@ -141,6 +145,54 @@ def box(lx, ly, lz, cell):
     return prism([(0.0, 0.0), (lx, 0.0), (lx, ly), (0.0, ly)], lz, cell)
 
 
+def box_assembly(boxes, cell):
+    """Axis-aligned boxes (x0, y0, z0, x1, y1, z1) meeting face to face, as FreeCAD's
+    BooleanFragments makes them: a face shared by two boxes is one interface patch between the
+    two solids; every rectangle edge is a crease, every rectangle corner a corner. Box faces must
+    match exactly where boxes touch."""
+    psc = Psc()
+    faces = {}  # rectangle (frozen corner set) -> [patch, inner, outer]
+    edge_ids, corner_ids = {}, {}
+    for solid, (x0, y0, z0, x1, y1, z1) in enumerate(boxes, start=1):
+        lo, hi = (x0, y0, z0), (x1, y1, z1)
+        for axis in range(3):
+            for side, value in ((-1, lo[axis]), (1, hi[axis])):
+                u, v = (axis + 1) % 3, (axis + 2) % 3
+                def at(a, b):
+                    p = [0.0] * 3
+                    p[axis], p[u], p[v] = value, a, b
+                    return tuple(p)
+                rect = [at(lo[u], lo[v]), at(hi[u], lo[v]), at(hi[u], hi[v]), at(lo[u], hi[v])]
+                key = frozenset(rect)
+                if key in faces:
+                    faces[key][2] = solid  # the second box behind this face: an interface
+                    continue
+                patch = len(faces) + 1
+                faces[key] = [patch, solid, 0]
+                nu = max(1, round((hi[u] - lo[u]) / cell))
+                nv = max(1, round((hi[v] - lo[v]) / cell))
+                us, vs = steps(lo[u], hi[u], nu), steps(lo[v], hi[v], nv)
+                for i in range(nu):
+                    for j in range(nv):
+                        q = [psc.vertex(*at(us[i], vs[j])), psc.vertex(*at(us[i + 1], vs[j])),
+                             psc.vertex(*at(us[i + 1], vs[j + 1])), psc.vertex(*at(us[i], vs[j + 1]))]
+                        psc.quad(*(q if side > 0 else q[::-1]), patch)  # outward of this box
+                for a, b in zip(rect, rect[1:] + rect[:1]):
+                    edge = frozenset((a, b))
+                    if edge in edge_ids:
+                        continue
+                    edge_ids[edge] = len(edge_ids) + 1
+                    n = nu if a[u] != b[u] else nv
+                    psc.crease([psc.vertex(*(a[k] + (b[k] - a[k]) * t / n for k in range(3)))
+                                for t in range(n + 1)], edge_ids[edge])
+                for corner in rect:
+                    if corner not in corner_ids:
+                        corner_ids[corner] = len(corner_ids) + 1
+                        psc.corner(psc.vertex(*corner), corner_ids[corner])
+    psc.patch_subdomains = sorted(tuple(entry) for entry in faces.values())
+    return psc
+
+
 def cylinder(radius, height, sectors=32, layers=4, rings=3):
     """FreeCAD's Part cylinder tags: Face1 side, Face2 top, Face3 bottom; Edge1 top circle,
     Edge2 seam (side patch on both sides), Edge3 bottom circle; Vertex1 top, Vertex2 bottom."""
@@ -223,6 +275,19 @@ def bad_inputs(cube):
     }
 
 
+def bad_multi_solid_inputs():
+    """A patch with one subdomain on both sides, and the interface listed the wrong way round
+    (Solid1's shell then points inward across it)."""
+    def two_boxes(edit):
+        psc = box_assembly([(0, 0, 0, 10, 10, 5), (0, 0, 5, 10, 10, 10)], 5.0)
+        psc.patch_subdomains = [edit(entry) for entry in psc.patch_subdomains]
+        return psc.text()
+    return {
+        "bad_same_sides": two_boxes(lambda e: (e[0], e[1], e[1]) if e[2] else e),
+        "bad_interface_sides": two_boxes(lambda e: (e[0], e[2], e[1]) if e[2] else e),
+    }
+
+
 def main(outdir):
     os.makedirs(outdir, exist_ok=True)
     cube = lambda: box(10.0, 10.0, 10.0, 2.5)
@@ -234,7 +299,13 @@ def main(outdir):
         "cylinder": cylinder(5.0, 10.0).text(),
         "wedge": wedge(30.0, 10.0, 5.0).text(),
         "plate": box(20.0, 20.0, 1.0, 1.0).text(),
+        # Multi-solid: two boxes sharing a face (creases with 3 patches), four boxes around one
+        # vertical edge (a crease with 4 interface patches), and the bad variants.
+        "two_boxes": box_assembly([(0, 0, 0, 10, 10, 5), (0, 0, 5, 10, 10, 10)], 2.5).text(),
+        "four_boxes": box_assembly([(0, 0, 0, 5, 5, 8), (5, 0, 0, 10, 5, 8), (0, 5, 0, 5, 10, 8),
+                                    (5, 5, 0, 10, 10, 8)], 2.5).text(),
     }
+    parts.update(bad_multi_solid_inputs())
     parts.update(bad_inputs(cube))
     for name, text in parts.items():
         with open(os.path.join(outdir, name + ".mesh"), "w") as f:

@@ -15,11 +15,16 @@ struct MeditMesh {
   std::vector<int> tetrahedra;     // 4 vertex indices per tetrahedron
   std::vector<int> tetrahedron_refs;
   std::vector<int> corners;        // vertex indices
+  // Multi-solid input (keyword PatchSubdomains): per patch "patch inner outer", the triangles of
+  // the patch pointing from subdomain `inner` into `outer` (solid indices, 1-based; 0 = outside).
+  // Empty: every patch bounds subdomain 1 from outside (one solid, outward normals).
+  std::vector<int> patch_subdomains;  // 3 per entry
 
   std::size_t vertex_count() const { return point_refs.size(); }
   std::size_t triangle_count() const { return triangle_refs.size(); }
   std::size_t edge_count() const { return edge_refs.size(); }
   std::size_t tetrahedron_count() const { return tetrahedron_refs.size(); }
+  std::size_t patch_subdomain_count() const { return patch_subdomains.size() / 3; }
 };
 
 // Throws InputError(file) naming the line and section at fault: truncated data, bad counts,

@@ -14,6 +14,15 @@ namespace fcm {
 // interleaved with optimisation (Algorithm 1, the default).
 enum class MeshMode { refine, refine_then_optimize, interleaved };
 
+// A mesh region: a maximum size on one B-rep entity (FreeCAD's 1-based Solid/Face/Edge/Vertex
+// index; a solid is a subdomain, a face a patch, an edge a crease, a vertex a corner's ref).
+struct LocalSize {
+  enum class Kind { solid, face, edge, vertex };
+  Kind kind = Kind::solid;
+  int index = 0;
+  double size = 0;
+};
+
 struct MeshParameters {
   double max_size = 0;           // required, > 0
   double min_size = 0;           // 0 = max_size / 50
@@ -28,7 +37,12 @@ struct MeshParameters {
   int perturbation_tries = 100;    // per vertex and round (paper 2.6)
   double lock_min_dihedral = 45;   // excellent cells (locking, paper 2.7): all dihedral angles in [min, max]
   double lock_max_dihedral = 95;
+  std::vector<LocalSize> local_sizes;  // mesh regions, each below max_size
 };
+
+// Reads a local sizes file: one "Solid|Face|Edge|Vertex INDEX SIZE" per line, '#' comments;
+// throws InputError(parameter) naming the line.
+std::vector<LocalSize> read_local_sizes(const std::string& path);
 
 const char* mode_name(MeshMode mode);
 
