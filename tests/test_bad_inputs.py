@@ -42,7 +42,7 @@ def sliver_step():
 ERRORS = {
     "closed shell, not a solid": (closed_shell_not_solid, "a shell, not a solid"),
     "inverted solid": (inverted_solid, "inverted or flat"),
-    "overlapping solids": (overlapping_solids, "holds 2 solids"),
+    "overlapping solids": (overlapping_solids, r"Solid1 and Solid2 overlap by 125 mm\^3; fragment them first"),
     "self-intersecting solid": (self_intersecting_solid, r"self-intersection: .*Face\d+ intersects .*Face\d+"),
     "edges far shorter than the elements": (sliver_step, r"shorter than min_size = 0.04 mm: Edge\d+ \(0.0001 mm\)"),
 }

@@ -9,6 +9,7 @@ from ..core.parameters import MeshParameters
 from .femmesh_quality import femmesh_quality
 from .femmesh_writer import build_femmesh
 from .mesh_object import create_mesh_object, is_interleaved_mesh
+from .mesh_regions import add_edge_and_vertex_groups, group_plan, local_sizes_of, named_groups_of
 from . import preferences
 from .pipeline import mesh_shape
 from .self_check import check_constraint_nodes, small_feature_hint
@@ -21,15 +22,16 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
 
     max_size is a length in mm, or a string or Quantity with units ("5 mm"). Further criteria:
     min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
-    time_limit_s, memory_limit_mb (see README). On failure MeshingError is raised and the
-    document is left as it was.
+    time_limit_s, memory_limit_mb, local_sizes=[("Solid", 2, 1.5), ("Face", 3, "0.5 mm")],
+    fragment_overlaps (see README). On failure MeshingError is raised and the document is left
+    as it was.
     """
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     shape = _shape_of(part_obj)
     volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None).run(
         progress, should_cancel)
-    femmesh = _checked_femmesh(volume_mesh, shape, _material_name(analysis, part_obj), parameters)
+    femmesh = _checked_femmesh(volume_mesh, group_plan(volume_mesh, analysis, part_obj), {}, parameters)
     obj = _new_mesh_object(doc, part_obj, parameters)
     try:
         _store_result(obj, femmesh, volume_mesh)
@@ -103,6 +105,7 @@ def parameters_of(mesh_obj):
         facet_radius_edge=mesh_obj.FacetRadiusEdge,
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
+        local_sizes=local_sizes_of(mesh_obj),
     )
 
 
@@ -113,18 +116,20 @@ def compute_mesh(mesh_obj, progress=None, should_cancel=None):
 
 def store_mesh(mesh_obj, volume_mesh):
     """Write a computed VolumeMesh into the object (FemMesh, groups, statistics)."""
-    analysis = _analysis_of(mesh_obj)
-    femmesh = _checked_femmesh(volume_mesh, _shape_of(mesh_obj.Shape),
-                               _material_name(analysis, mesh_obj.Shape), parameters_of(mesh_obj))
+    named_groups = named_groups_of(mesh_obj)
+    plan = group_plan(volume_mesh, _analysis_of(mesh_obj), mesh_obj.Shape, named_groups)
+    femmesh = _checked_femmesh(volume_mesh, plan, named_groups, parameters_of(mesh_obj))
     _store_result(mesh_obj, femmesh, volume_mesh)
 
 
-def _checked_femmesh(volume_mesh, shape, volume_group_name, parameters):
-    femmesh = build_femmesh(volume_mesh, volume_group_name)
+def _checked_femmesh(volume_mesh, plan, named_groups, parameters):
+    femmesh = build_femmesh(volume_mesh, plan)
+    add_edge_and_vertex_groups(femmesh, volume_mesh, named_groups)
     try:
-        check_constraint_nodes(femmesh, shape, volume_mesh)
+        check_constraint_nodes(femmesh, volume_mesh)
     except MeshingError as error:
-        raise MeshingError(f"{error}{small_feature_hint(shape.Edges, parameters.min_size)}") from None
+        edges = volume_mesh.inventory.source.Edges
+        raise MeshingError(f"{error}{small_feature_hint(edges, parameters.min_size)}") from None
     return femmesh
 
 
@@ -137,7 +142,7 @@ def _new_mesh_object(doc, part_obj, parameters):
 
 def _store_parameters(obj, parameters):
     # A default that follows max_size is stored as 0 ("auto"), so it keeps following MaxSize.
-    defaults = MeshParameters(max_size=parameters.max_size)
+    defaults = MeshParameters(max_size=parameters.max_size, local_sizes=parameters.local_sizes)
     obj.MaxSize = parameters.max_size
     obj.MinSize = 0.0 if parameters.min_size == defaults.min_size else parameters.min_size
     obj.FacetDistance = (0.0 if parameters.facet_distance == defaults.facet_distance
@@ -161,19 +166,6 @@ def _analysis_of(obj):
     for parent in obj.InList:
         if parent.isDerivedFrom("Fem::FemAnalysis"):
             return parent
-    return None
-
-
-def _material_name(analysis, part_obj):
-    """Name of the analysis's material for this part, when unambiguous (it names the volume group)."""
-    if analysis is None:
-        return None
-    materials = [m for m in analysis.Group if m.isDerivedFrom("App::MaterialObjectPython")]
-    for material in materials:
-        if any(reference[0] == part_obj for reference in getattr(material, "References", [])):
-            return material.Name
-    if len(materials) == 1 and not getattr(materials[0], "References", None):
-        return materials[0].Name
     return None
 
 
@@ -203,5 +195,15 @@ _LENGTH_CRITERIA = ("min_size", "facet_distance")
 
 
 def _lengths_in_mm(criteria):
-    return {key: _millimetres(key, value) if key in _LENGTH_CRITERIA else value
-            for key, value in criteria.items()}
+    converted = {key: _millimetres(key, value) if key in _LENGTH_CRITERIA else value
+                 for key, value in criteria.items()}
+    if "local_sizes" in converted:
+        converted["local_sizes"] = [_local_size_in_mm(entry) for entry in converted["local_sizes"]]
+    return converted
+
+
+def _local_size_in_mm(entry):
+    if isinstance(entry, (tuple, list)) and len(entry) == 3:
+        kind, index, size = entry
+        return (kind, index, _millimetres(f"local size of {kind}{index}", size))
+    return entry  # MeshParameters names what is wrong with it

@@ -1,14 +1,29 @@
-"""VolumeMesh -> Fem.FemMesh: nodes, volumes, boundary faces and the groups FEM users rely on.
+"""VolumeMesh -> Fem.FemMesh: nodes, volumes, boundary and interface faces, and the groups FEM
+users rely on.
 
-Element ids: volumes 1..t, then boundary faces (volumes, faces and edges share one id space).
-Groups: per CAD face a node group and a face group named "Face<n>"; per solid a volume group,
-named "<MaterialName>_Solid<n>" when the caller knows the material (CalculiX writing then uses
-it instead of searching the elements of the solid geometrically).
+Element ids: volumes 1..t, then faces (volumes, faces and edges share one id space). Groups:
+- per CAD face a node group and a face group named "Face<n>" (interface faces included);
+- per solid that no material of the analysis is assigned to, a volume group "Solid<k>";
+- per material a volume group "<MaterialObject.Name>_Solid<k>[_Solid<j>...]" holding every solid
+  the material is assigned to. FreeCAD's CalculiX writer (femmesh/meshtools.py,
+  get_femmesh_groupdata_sets_by_name) takes, for each material, the first "Volume" group whose
+  name starts with "<MaterialObject.Name>_", and uses the groups only if they hold every volume
+  of the mesh between them; then it skips its slow geometric search of each solid's elements.
+- the named groups of FreeCAD's MeshGroup objects (app/mesh_regions.py).
 """
+from dataclasses import dataclass, field
+
 import Fem
 
 
-def build_femmesh(volume_mesh, volume_group_name=None):
+@dataclass
+class GroupPlan:
+    faces: dict = field(default_factory=dict)  # name -> patch numbers: face group + node group
+    volumes: dict = field(default_factory=dict)  # name -> solid numbers: volume group
+    nodes: dict = field(default_factory=dict)  # name -> 0-based node indices: node group only
+
+
+def build_femmesh(volume_mesh, groups):
     femmesh = Fem.FemMesh()
     for node_id, (x, y, z) in enumerate(volume_mesh.nodes.tolist(), start=1):
         femmesh.addNode(x, y, z, node_id)
@@ -22,12 +37,20 @@ def build_femmesh(volume_mesh, volume_group_name=None):
         element_id += 1
         femmesh.addFace(face, element_id)
         face_ids.setdefault(int(patch), []).append(element_id)
-    for patch in sorted(face_ids):
-        name = f"Face{patch}"
-        femmesh.addGroupElements(femmesh.addGroup(name, "Face"), face_ids[patch])
-        nodes = (volume_mesh.nodes_of_patch(patch) + 1).tolist()
-        femmesh.addGroupElements(femmesh.addGroup(name, "Node"), nodes)
-    solid = f"Solid{volume_mesh.solid_number}"
-    group = femmesh.addGroup(f"{volume_group_name}_{solid}" if volume_group_name else solid, "Volume")
-    femmesh.addGroupElements(group, list(range(1, len(volume_mesh.volumes) + 1)))
+    for name, patches in groups.faces.items():
+        elements = sorted(e for patch in patches for e in face_ids.get(patch, ()))
+        if not elements:
+            continue
+        femmesh.addGroupElements(femmesh.addGroup(name, "Face"), elements)
+        _add_node_group(femmesh, name, volume_mesh.nodes_of_patches(patches))
+    for name, solids in groups.volumes.items():
+        volumes = volume_mesh.volumes_of_solids(solids)
+        if len(volumes):
+            femmesh.addGroupElements(femmesh.addGroup(name, "Volume"), (volumes + 1).tolist())
+    for name, nodes in groups.nodes.items():
+        _add_node_group(femmesh, name, nodes)
     return femmesh
+
+
+def _add_node_group(femmesh, name, nodes):
+    femmesh.addGroupElements(femmesh.addGroup(name, "Node"), (nodes + 1).tolist())

@@ -11,40 +11,50 @@ from .volume_mesh import TO_NATIVE_TET10
 _VOLUME_TOLERANCE = {"1st": 0.05, "2nd": 0.005}
 
 
-def check_volume_mesh(volume_mesh, cad_volume, diagonal):
-    """No orphan or duplicate nodes, and the mesh volume matches the CAD volume."""
+def check_volume_mesh(volume_mesh, inventory):
+    """No orphan or duplicate nodes (so none doubled on an interface), and the volume of each
+    solid's elements matches the solid's CAD volume. Returns the mesh volume per solid."""
     nodes, volumes = volume_mesh.nodes, volume_mesh.volumes
     used = np.zeros(len(nodes), dtype=bool)
     used[volumes.ravel()] = True
     if not used.all():
         raise MeshingError(f"internal error: {int((~used).sum())} mesh nodes belong to no element")
-    rounded = np.round(nodes / (diagonal * 1e-9))
+    rounded = np.round(nodes / (inventory.diagonal * 1e-9))
     if len(np.unique(rounded, axis=0)) != len(nodes):
         raise MeshingError("internal error: the mesh has duplicate nodes")
     if volume_mesh.order == "2nd":
-        mesh_volume = tet10_volumes(nodes[volumes[:, TO_NATIVE_TET10]]).sum()
+        element_volumes = tet10_volumes(nodes[volumes[:, TO_NATIVE_TET10]])
     else:
-        mesh_volume = -signed_volumes(nodes, volumes).sum()  # SMESH order is negative
-    error = abs(mesh_volume - cad_volume) / cad_volume
-    if error > _VOLUME_TOLERANCE[volume_mesh.order]:
-        raise MeshingError(
-            f"the mesh volume {mesh_volume:g} differs from the solid's {cad_volume:g} by "
-            f"{100 * error:.2f} %: part of the solid was not meshed or the surface was misread; "
-            f"try a smaller max_size"
-        )
-    return mesh_volume
+        element_volumes = -signed_volumes(nodes, volumes)  # SMESH order is negative
+    per_solid = {}
+    for number, solid in enumerate(inventory.solids, start=1):
+        mesh_volume = float(element_volumes[volume_mesh.volume_solids == number].sum())
+        error = abs(mesh_volume - solid.Volume) / solid.Volume
+        if error > _VOLUME_TOLERANCE[volume_mesh.order]:
+            which = "the solid's" if len(inventory.solids) == 1 else f"Solid{number}'s"
+            raise MeshingError(
+                f"the mesh volume {mesh_volume:g} differs from {which} {solid.Volume:g} by "
+                f"{100 * error:.2f} %: part of the solid was not meshed or the surface was misread; "
+                f"try a smaller max_size"
+            )
+        per_solid[number] = mesh_volume
+    return per_solid
 
 
-def check_constraint_nodes(femmesh, shape, volume_mesh):
-    """FreeCAD's own getNodesByFace, the search constraints use, must find every node of each face."""
-    for patch in np.unique(volume_mesh.face_patches):
-        expected = set((volume_mesh.nodes_of_patch(patch) + 1).tolist())
-        found = set(femmesh.getNodesByFace(shape.Faces[patch - 1]))
-        missed = expected - found
+def check_constraint_nodes(femmesh, volume_mesh):
+    """FreeCAD's own getNodesByFace, the search constraints use, must find every node of each of
+    the user's faces (a face split where another solid touches it has the nodes of its parts)."""
+    inventory = volume_mesh.inventory
+    for number, face in enumerate(inventory.source.Faces, start=1):
+        patches = inventory.meshed_numbers("Face", number)
+        expected = set((volume_mesh.nodes_of_patches(patches) + 1).tolist())
+        if not expected:
+            continue
+        missed = expected - set(femmesh.getNodesByFace(face))
         if missed:
             raise MeshingError(
-                f"{len(missed)} of the {len(expected)} mesh nodes on Face{patch} are farther from the "
-                f"face than its tolerance, so constraints on Face{patch} would miss them"
+                f"{len(missed)} of the {len(expected)} mesh nodes on Face{number} are farther from the "
+                f"face than its tolerance, so constraints on Face{number} would miss them"
             )
 
 

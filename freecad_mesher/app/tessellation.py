@@ -1,9 +1,11 @@
 """B-rep -> tagged surface (the piecewise smooth complex the native mesher reads).
 
-One BRepMesh run over the whole solid discretizes each B-rep edge once and reuses that polygon in
-both adjacent faces, so the welded triangulation is watertight by construction. Triangles come
-out face by face in FreeCAD's face order, which gives the patch tags; the borders of each face's
-own triangulation give the crease segments, which are matched to the face's B-rep edges.
+One BRepMesh run over the whole shape discretizes each B-rep edge once and reuses that polygon in
+every adjacent face (two on a solid, up to four where solids meet), so the triangulations of the
+faces, welded by position, are watertight by construction. Each face is read once, in FreeCAD's
+face order, which gives the patch tags (a face shared by two solids is one patch); the borders of
+each face's triangulation give the crease segments, matched to the face's B-rep edges. Which
+solid lies on each side of a patch is tested on the CAD, next to one of its triangles.
 """
 from dataclasses import dataclass
 
@@ -26,6 +28,12 @@ class TaggedSurface:
     corner_vertices: np.ndarray  # mesh vertex of each B-rep vertex
     corner_ids: np.ndarray  # B-rep vertex numbers
     deflection: float
+    # face number -> (inner, outer) solid numbers: its triangles point from inner into outer (0)
+    patch_sides: dict
+
+    @property
+    def is_single_solid(self):
+        return all(sides == (1, 0) for sides in self.patch_sides.values())
 
     def to_medit(self):
         vertex_refs = np.zeros(len(self.points), dtype=np.int64)
@@ -35,6 +43,10 @@ class TaggedSurface:
             triangles=self.triangles, triangle_refs=self.patch_ids,
             edges=self.crease_segments, edge_refs=self.crease_ids,
             corners=self.corner_vertices,
+            # Only multi-solid parts (or inward faces) need the block: other MEDIT readers stay happy.
+            patch_subdomains=np.array([] if self.is_single_solid else
+                                      [(p, *sides) for p, sides in sorted(self.patch_sides.items())],
+                                      dtype=np.int64).reshape(-1, 3),
         )
 
 
@@ -45,54 +57,93 @@ def tessellation_deflection(max_size, diagonal):
 
 def tessellate(inventory, max_size):
     deflection = tessellation_deflection(max_size, inventory.diagonal)
-    solid = inventory.solids[0]
-    raw_points, raw_triangles = solid.tessellate(deflection)
-    points = np.array([[p.x, p.y, p.z] for p in raw_points], dtype=float)
-    triangles = np.array(raw_triangles, dtype=np.int64).reshape(-1, 3)
-    patch_ids = np.empty(len(triangles), dtype=np.int64)
+    inventory.shape.tessellate(deflection)  # the one BRepMesh run; faces below reuse it
+    welded = _Welder(inventory.diagonal)
+    triangles, patch_ids = [], []
     crease_of_segment = {}
-    first_triangle = 0
     for face_number, face in enumerate(inventory.faces, start=1):
         local_points, local_triangles = face.tessellate(deflection)
-        count = len(local_triangles)
-        face_triangles = triangles[first_triangle:first_triangle + count]
-        if len(face_triangles) != count:
-            raise InvalidGeometryError(f"Face{face_number} could not be tessellated consistently")
-        patch_ids[first_triangle:first_triangle + count] = face_number
-        local_to_global = _local_to_global(local_triangles, face_triangles, len(local_points))
-        tagged = [(segment, _crease_of(segment, points, inventory, face_number, deflection))
+        if not local_triangles:
+            raise InvalidGeometryError(f"Face{face_number} could not be tessellated")
+        local_to_global = np.array([welded.index(p) for p in local_points], dtype=np.int64)
+        face_triangles = local_to_global[np.array(local_triangles, dtype=np.int64).reshape(-1, 3)]
+        triangles.append(face_triangles)
+        patch_ids.append(np.full(len(face_triangles), face_number, dtype=np.int64))
+        tagged = [(segment, _crease_of(segment, welded.points, inventory, face_number, deflection))
                   for segment in _border_segments(local_triangles, local_to_global)]
-        tagged += _seam_segments(face_number, face_triangles, points, inventory)
+        tagged += _seam_segments(face_number, face_triangles, welded.points, inventory)
         for segment, crease in tagged:
             if crease_of_segment.setdefault(segment, crease) != crease:
                 raise InvalidGeometryError(
                     f"a border segment of Face{face_number} lies on both Edge"
                     f"{crease_of_segment[segment]} and Edge{crease}"
                 )
-        first_triangle += count
-    if first_triangle != len(triangles):
-        raise InvalidGeometryError("the tessellation of the solid does not match its faces")
+    points = np.array(welded.points, dtype=float)
+    triangles, patch_ids = np.vstack(triangles), np.concatenate(patch_ids)
     keep = triangles[:, 0] != triangles[:, 1]
     keep &= (triangles[:, 1] != triangles[:, 2]) & (triangles[:, 2] != triangles[:, 0])
+    triangles, patch_ids = triangles[keep], patch_ids[keep]
     corner_vertices, corner_ids = _corners(points, inventory, deflection)
     segments = np.array(sorted(crease_of_segment), dtype=np.int64).reshape(-1, 2)
     return TaggedSurface(
         points=points,
-        triangles=triangles[keep],
-        patch_ids=patch_ids[keep],
+        triangles=triangles,
+        patch_ids=patch_ids,
         crease_segments=segments,
         crease_ids=np.array([crease_of_segment[tuple(s)] for s in segments], dtype=np.int64),
         corner_vertices=corner_vertices,
         corner_ids=corner_ids,
         deflection=deflection,
+        patch_sides=_patch_sides(inventory, points, triangles, patch_ids),
     )
 
 
-def _local_to_global(local_triangles, face_triangles, local_count):
-    mapping = np.full(local_count, -1, dtype=np.int64)
-    local = np.array(local_triangles, dtype=np.int64).reshape(-1, 3)
-    mapping[local.ravel()] = face_triangles.ravel()
-    return mapping
+class _Welder:
+    """One index per position: the faces' triangulations repeat the nodes of shared edges
+    (bit-identical, both come from the edge's one discretization)."""
+
+    def __init__(self, diagonal):
+        self.quantum = diagonal * 1e-9
+        self.points, self._index = [], {}
+
+    def index(self, vector):
+        key = (round(vector.x / self.quantum), round(vector.y / self.quantum), round(vector.z / self.quantum))
+        found = self._index.get(key)
+        if found is None:
+            found = self._index[key] = len(self.points)
+            self.points.append((vector.x, vector.y, vector.z))
+        return found
+
+
+def _patch_sides(inventory, points, triangles, patch_ids):
+    """(inner, outer) per face. A face of one solid is tessellated outward of it (its B-rep
+    orientation in the solid); a face shared by two is oriented as in the first solid FreeCAD
+    found it in, so a point just behind one of its triangles tells which solid that is."""
+    step = 1e-5 * inventory.diagonal
+    sides = {}
+    for face_number, solids in inventory.face_solids.items():
+        if not solids:
+            raise InvalidGeometryError(f"Face{face_number} belongs to no solid: loose faces cannot be meshed")
+        if len(solids) == 1:
+            sides[face_number] = (solids[0], 0)
+            continue
+        corners = points[triangles[patch_ids == face_number]]
+        normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+        largest = int(np.argmax(np.linalg.norm(normals, axis=1)))
+        normal = normals[largest] / np.linalg.norm(normals[largest])
+        on_face = _on_face(inventory.face(face_number), corners[largest].mean(axis=0))
+        behind = FreeCAD.Vector(*(on_face - step * normal))
+        first, second = solids
+        inside_first = inventory.solids[first - 1].isInside(behind, 0.01 * step, False)
+        sides[face_number] = (first, second) if inside_first else (second, first)
+    return sides
+
+
+def _on_face(face, point):
+    """The point of the face's surface nearest `point` (a triangle centroid is a chord away)."""
+    u, v = face.Surface.parameter(FreeCAD.Vector(*point))
+    value = face.Surface.value(u, v)
+    return np.array([value.x, value.y, value.z])
 
 
 def _border_segments(local_triangles, local_to_global):

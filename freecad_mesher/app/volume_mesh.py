@@ -22,18 +22,23 @@ _TRIANGLE_EDGES = ((0, 1), (1, 2), (2, 0))  # tria6 mid-node order of SMESH
 class VolumeMesh:
     nodes: np.ndarray  # (n, 3)
     volumes: np.ndarray  # (t, 4) or (t, 10), 0-based node indices, SMESH order
-    faces: np.ndarray  # (f, 3) or (f, 6), boundary faces
-    face_patches: np.ndarray  # (f,) B-rep face number of each boundary face
-    solid_number: int
+    faces: np.ndarray  # (f, 3) or (f, 6), boundary and interface faces
+    face_patches: np.ndarray  # (f,) B-rep face number of each face
+    volume_solids: np.ndarray  # (t,) solid number (1-based) of each volume
     quality: object  # QualityReport of the straight-sided tets after snapping
     native_stats: dict
+    inventory: object = None  # the BrepInventory meshed (names, solids, the user's shape)
 
     @property
     def order(self):
         return "2nd" if self.volumes.shape[1] == 10 else "1st"
 
-    def nodes_of_patch(self, patch):
-        return np.unique(self.faces[self.face_patches == patch])
+    def nodes_of_patches(self, patches):
+        return np.unique(self.faces[np.isin(self.face_patches, list(patches))])
+
+    def volumes_of_solids(self, solids):
+        """0-based indices of the volumes in the given solids."""
+        return np.flatnonzero(np.isin(self.volume_solids, list(solids)))
 
 
 def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
@@ -50,8 +55,8 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     quality = quality_report(points, tets)
     faces = native_mesh.triangles
     if element_order == "1st":
-        return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs, 1,
-                          quality, native_stats)
+        return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs,
+                          native_mesh.tetrahedron_refs, quality, native_stats)
 
     edges, edge_of_tet = tet_edges(tets)
     straight = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
@@ -65,7 +70,8 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     face_mids = np.array([[edge_index[tuple(sorted((int(f[i]), int(f[j]))))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
-    return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, 1, quality, native_stats)
+    return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, native_mesh.tetrahedron_refs,
+                      quality, native_stats)
 
 
 def _curved_mid_nodes(straight, index, native_mesh, inventory):

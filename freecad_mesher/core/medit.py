@@ -28,6 +28,8 @@ class MeditMesh:
     tetrahedra: np.ndarray = field(default_factory=lambda: np.zeros((0, 4), dtype=np.int64))
     tetrahedron_refs: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     corners: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    # (patch, inner, outer) rows: multi-solid input (native/README.md, PatchSubdomains)
+    patch_subdomains: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=np.int64))
 
 
 def write_mesh(path, mesh):
@@ -41,6 +43,9 @@ def write_mesh(path, mesh):
         if len(mesh.corners):
             out.write(f"Corners\n{len(mesh.corners)}\n")
             np.savetxt(out, np.asarray(mesh.corners).reshape(-1, 1) + 1, fmt="%d")
+        if len(mesh.patch_subdomains):
+            out.write(f"PatchSubdomains\n{len(mesh.patch_subdomains)}\n")
+            np.savetxt(out, np.asarray(mesh.patch_subdomains), fmt="%d")
         out.write("End\n")
 
 

@@ -23,7 +23,7 @@ from .errors import (
 )
 
 EXECUTABLE_NAME = "fcm-tet"
-EXCHANGE_VERSION = "exchange=1"
+EXCHANGE_VERSION = "exchange=2"
 EXECUTABLE_ENVIRONMENT_VARIABLE = "FREECAD_MESHER_EXECUTABLE"
 _REPOSITORY = Path(__file__).resolve().parents[2]
 _POLL_SECONDS = 0.05

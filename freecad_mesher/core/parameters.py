@@ -10,6 +10,7 @@ from typing import Optional
 from .errors import InvalidParameterError
 
 ELEMENT_ORDERS = ("1st", "2nd")
+LOCAL_SIZE_KINDS = ("Solid", "Face", "Edge", "Vertex")
 
 # Volume of the regular tetrahedron of edge h is h^3 / (6 sqrt 2); Delaunay refinement with a
 # radius-edge bound of 2 lands at roughly 1.5 times the regular count (measured on boxes).
@@ -20,7 +21,7 @@ _TETS_PER_REGULAR_TET = 1.5
 class MeshParameters:
     max_size: float
     element_order: str = "2nd"
-    min_size: Optional[float] = None  # default: max_size / 50
+    min_size: Optional[float] = None  # default: finest_size / 50
     facet_distance: Optional[float] = None  # default: max_size / 10
     facet_radius_edge: float = 2.0
     radius_edge_ratio: float = 2.0
@@ -28,15 +29,24 @@ class MeshParameters:
     max_tets: int = 5_000_000
     time_limit_s: Optional[float] = None
     memory_limit_mb: Optional[int] = None
+    # Mesh regions: (kind, index, size_mm), kind in LOCAL_SIZE_KINDS, FreeCAD's 1-based index of
+    # the part's entity (("Solid", 2, 1.5): at most 1.5 mm in Solid2, its faces, edges, vertices).
+    local_sizes: tuple = ()
+    # Mesh overlapping solids as the fragments of their general fuse instead of refusing them.
+    fragment_overlaps: bool = False
 
     def __post_init__(self):
         self.max_size = _positive_length("max_size", self.max_size)
+        self.local_sizes = tuple(_local_size(entry) for entry in self.local_sizes)
+        if not isinstance(self.fragment_overlaps, bool):
+            raise InvalidParameterError(
+                f"fragment_overlaps must be True or False, got {self.fragment_overlaps!r}")
         if self.element_order not in ELEMENT_ORDERS:
             raise InvalidParameterError(
                 f"element_order must be one of {ELEMENT_ORDERS}, got {self.element_order!r}"
             )
         if self.min_size is None:
-            self.min_size = self.max_size / 50.0
+            self.min_size = self.finest_size / 50.0
         self.min_size = _positive_length("min_size", self.min_size)
         if self.min_size > self.max_size:
             raise InvalidParameterError(
@@ -75,6 +85,11 @@ class MeshParameters:
             )
         return cls(max_size=max_size, element_order=element_order, **criteria)
 
+    @property
+    def finest_size(self):
+        """The smallest size asked for anywhere: max_size or a smaller local size."""
+        return min([self.max_size] + [size for _, _, size in self.local_sizes])
+
     def estimated_tets(self, volume):
         regular_tet_volume = self.max_size ** 3 / (6.0 * math.sqrt(2.0))
         return _TETS_PER_REGULAR_TET * volume / regular_tet_volume
@@ -101,6 +116,19 @@ class MeshParameters:
             # Vertices are about a sixth of the tets in a Delaunay tet mesh; keep a margin.
             "--max-vertices", str(max(1000, self.max_tets // 3)),
         ]
+
+
+def _local_size(entry):
+    try:
+        kind, index, size = entry
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            f"each local size must be (kind, index, size_mm), e.g. (\"Solid\", 2, 1.5); got {entry!r}") from None
+    if kind not in LOCAL_SIZE_KINDS:
+        raise InvalidParameterError(f"local size kind must be one of {LOCAL_SIZE_KINDS}, got {kind!r}")
+    if isinstance(index, bool) or not isinstance(index, int) or index < 1:
+        raise InvalidParameterError(f"local size index of {kind} must be a 1-based integer, got {index!r}")
+    return (kind, index, _positive_length(f"local size of {kind}{index}", size))
 
 
 def _finite(name, value):
