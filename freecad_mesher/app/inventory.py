@@ -115,7 +115,7 @@ def _shared_face_shape(shape, fragment_overlaps):
             f"Solid{i} and Solid{j} overlap by {volume:.4g} mm^3"
             + (f" ({more} more overlapping pair(s))" if more else "")
             + "; fragment them first (Part BooleanFragments) or pass fragment_overlaps=True")
-    if not overlaps and len(fused.Faces) == len(shape.Faces):
+    if not overlaps and _shared_face_count(Part.makeCompound([own[0] for own in pieces])) == _shared_face_count(shape):
         return shape, {}  # the solids already share their faces (or do not touch)
     if overlaps:
         meshed = Part.makeCompound(fused.Solids)
@@ -131,6 +131,19 @@ def _shared_face_shape(shape, fragment_overlaps):
         "Edge": _coincident(meshed.Edges, shape.Edges, tolerance),
         "Vertex": _coincident(meshed.Vertexes, shape.Vertexes, tolerance),
     }
+
+
+def _shared_face_count(shape):
+    """Faces that belong to two solids of `shape`."""
+    owners = {}
+    for solid in shape.Solids:
+        for face in solid.Faces:
+            same = [key for key in owners.get(face.hashCode(), []) if key[0].isSame(face)]
+            if same:
+                same[0][1] += 1
+            else:
+                owners.setdefault(face.hashCode(), []).append([face, 1])
+    return sum(1 for entries in owners.values() for _, count in entries if count > 1)
 
 
 def _overlaps(solids):

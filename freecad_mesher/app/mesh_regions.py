@@ -4,8 +4,9 @@
   CharacteristicLength to the part's entities it references ("Solid2", "Face3", ...): these are
   the local sizes passed to the mesher.
 - A MeshGroup object (ObjectsFem.makeMeshGroup) in MeshGroupList names a set of the part's
-  entities: the FemMesh gets a group of that name (its Label if UseLabel, else its Name) with the
-  faces ("Face" group), volumes ("Volume" group) and nodes ("Node" group) of those entities.
+  entities: the FemMesh gets groups of that name (its Label if UseLabel, else its Name): the
+  volumes of its solids ("Volume"), the faces of its faces ("Face"), and the nodes of its faces,
+  edges and vertices ("Node").
 - Each material of the analysis gets one volume group "<MaterialObject.Name>_Solid<k>[_...]"
   with every solid it is assigned to (femmesh_writer.py says how FreeCAD's CalculiX writer uses
   it). A material references solids of the meshed part, or of other objects (FreeCAD's
@@ -88,7 +89,8 @@ def group_plan(volume_mesh, analysis=None, part_obj=None, named_groups=None):
 
 
 def add_edge_and_vertex_groups(femmesh, volume_mesh, named_groups):
-    """Node groups of the named groups' edges and vertices, found as FreeCAD's constraints find them."""
+    """The nodes of the named groups' edges and vertices, found as FreeCAD's constraints find them,
+    added to the group's node group (made for its faces, or new)."""
     source = volume_mesh.inventory.source
     for name, references in (named_groups or {}).items():
         nodes = set()
@@ -97,8 +99,11 @@ def add_edge_and_vertex_groups(femmesh, volume_mesh, named_groups):
                 nodes.update(femmesh.getNodesByEdge(source.Edges[index - 1]))
             elif kind == "Vertex":
                 nodes.update(femmesh.getNodesByVertex(source.Vertexes[index - 1]))
-        if nodes:
-            femmesh.addGroupElements(femmesh.addGroup(name, "Node"), sorted(nodes))
+        if not nodes:
+            continue
+        existing = [g for g in femmesh.Groups
+                    if femmesh.getGroupName(g) == name and femmesh.getGroupElementType(g) == "Node"]
+        femmesh.addGroupElements(existing[0] if existing else femmesh.addGroup(name, "Node"), sorted(nodes))
 
 
 def material_solids(analysis, part_obj, inventory):

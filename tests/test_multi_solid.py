@@ -1,0 +1,166 @@
+"""Multi-solid parts: one conforming mesh over solids that share faces, every tet tagged with its
+solid, a volume group per material as FreeCAD's CalculiX writer looks it up, and CalculiX run on it.
+"""
+import json
+import sys
+
+import numpy as np
+import pytest
+
+import FreeCAD
+import ObjectsFem
+import Part
+from femmesh import meshtools
+
+import freecad_mesher
+from conftest import FREECAD_SHARE, add_part
+from freecad_mesher.app.calculix import run_static_analysis
+from freecad_mesher.app.fem_compat import make_ccx_solver, set_quantity
+from freecad_mesher.core.second_order import tet10_volumes
+from freecad_mesher.app.volume_mesh import TO_NATIVE_TET10
+
+sys.path.append(f"{FREECAD_SHARE}/Mod/Part")
+from BOPTools import SplitFeatures  # noqa: E402
+
+
+def volume_groups(femmesh):
+    return {femmesh.getGroupName(g): set(femmesh.getGroupElements(g)) for g in femmesh.Groups
+            if femmesh.getGroupElementType(g) == "Volume"}
+
+
+def node_group(femmesh, name):
+    return next(set(femmesh.getGroupElements(g)) for g in femmesh.Groups
+                if femmesh.getGroupName(g) == name and femmesh.getGroupElementType(g) == "Node")
+
+
+def tet10_volume(femmesh, volume_ids):
+    nodes = femmesh.Nodes
+    corners = np.array([[tuple(nodes[n]) for n in femmesh.getElementNodes(v)] for v in volume_ids])
+    return float(tet10_volumes(corners[:, TO_NATIVE_TET10]).sum())
+
+
+def face_at(shape, **where):
+    """Number of the planar face whose centre has the given coordinates (x=0, z=15, ...)."""
+    for number, face in enumerate(shape.Faces, start=1):
+        centre = face.CenterOfMass
+        if isinstance(face.Surface, Part.Plane) and all(abs(getattr(centre, k) - v) < 1e-6
+                                                         for k, v in where.items()):
+            return number
+    raise LookupError(where)
+
+
+@pytest.fixture(scope="module")
+def cylinder_through_plate(tmp_path_factory):
+    """BooleanFragments of an R2 cylinder through a 10 x 10 x 2 plate: 4 solids (3 cylinder
+    pieces, the plate with its hole), steel plate, aluminium cylinder, plate sides fixed, 1 MPa
+    on the cylinder's top."""
+    doc = FreeCAD.newDocument("CylinderThroughPlate")
+    cylinder = doc.addObject("Part::Cylinder", "Cylinder")
+    cylinder.Radius, cylinder.Height = 2, 20
+    cylinder.Placement.Base = FreeCAD.Vector(5, 5, -5)
+    plate = doc.addObject("Part::Box", "Plate")
+    plate.Length, plate.Width, plate.Height = 10, 10, 2
+    fragments = SplitFeatures.makeBooleanFragments(name="BooleanFragments")
+    fragments.Objects = [cylinder, plate]
+    doc.recompute()
+    shape = fragments.Shape
+    plate_solid = 1 + max(range(4), key=lambda k: shape.Solids[k].BoundBox.XLength)
+    analysis = ObjectsFem.makeAnalysis(doc, "Analysis")
+    analysis.addObject(make_ccx_solver(doc))
+    materials = {}
+    for name, solids, modulus in (("Steel", [plate_solid], "210000 MPa"),
+                                  ("Aluminium", [k for k in range(1, 5) if k != plate_solid], "70000 MPa")):
+        material = analysis.addObject(ObjectsFem.makeMaterialSolid(doc, name))[0]
+        material.Material = {"Name": name, "YoungsModulus": modulus, "PoissonRatio": "0.3"}
+        material.References = [(fragments, tuple(f"Solid{k}" for k in solids))]
+        materials[name] = solids
+    fixed = analysis.addObject(ObjectsFem.makeConstraintFixed(doc, "Fixed"))[0]
+    fixed.References = [(fragments, tuple(f"Face{face_at(shape, **w)}" for w in
+                                          ({"x": 0}, {"x": 10}, {"y": 0}, {"y": 10})))]
+    pressure = analysis.addObject(ObjectsFem.makeConstraintPressure(doc, "Pressure"))[0]
+    pressure.References = [(fragments, f"Face{face_at(shape, z=15)}")]
+    set_quantity(pressure, "Pressure", 1.0, "MPa")
+    doc.recompute()
+    mesh = freecad_mesher.make_mesh(doc, fragments, max_size=1.5, element_order="2nd", analysis=analysis)
+    result = run_static_analysis(analysis, str(tmp_path_factory.mktemp("cylinder_plate")))
+    yield doc, fragments, mesh, materials, result
+    FreeCAD.closeDocument(doc.Name)
+
+
+def test_every_tet_is_in_the_volume_group_of_its_material(cylinder_through_plate):
+    doc, fragments, mesh, materials, _ = cylinder_through_plate
+    groups = volume_groups(mesh.FemMesh)
+    steel = "Steel" + "".join(f"_Solid{k}" for k in materials["Steel"])
+    aluminium = "Aluminium" + "".join(f"_Solid{k}" for k in materials["Aluminium"])
+    assert set(groups) == {steel, aluminium}
+    assert not groups[steel] & groups[aluminium]
+    assert groups[steel] | groups[aluminium] == set(mesh.FemMesh.Volumes)
+    for name, solids in materials.items():
+        group = steel if name == "Steel" else aluminium
+        cad = sum(fragments.Shape.Solids[k - 1].Volume for k in solids)
+        assert tet10_volume(mesh.FemMesh, groups[group]) == pytest.approx(cad, rel=0.005)
+
+
+def test_freecads_ccx_writer_takes_the_material_groups(cylinder_through_plate):
+    doc, _, mesh, _, _ = cylinder_through_plate
+    material_objects = [{"Object": doc.getObject(name)} for name in ("Steel", "Aluminium")]
+    assert meshtools.get_femelement_sets_from_group_data(mesh.FemMesh, material_objects) is True
+    assert sum(len(m["FEMElements"]) for m in material_objects) == mesh.FemMesh.VolumeCount
+
+
+def test_interfaces_are_conforming_without_duplicate_nodes(cylinder_through_plate):
+    _, fragments, mesh, _, _ = cylinder_through_plate
+    femmesh, solids = mesh.FemMesh, fragments.Shape.Solids
+    coordinates = np.array([tuple(femmesh.Nodes[n]) for n in femmesh.Nodes])
+    assert len(np.unique(np.round(coordinates, 9), axis=0)) == len(coordinates)
+    interfaces = json.loads(mesh.MeshStatistics)["native"]["interface_faces"]
+    assert len(interfaces) == 3  # the two discs and the cylinder wall inside the plate
+    # The solid of each element, from the CAD (the centroid of its corners).
+    solids_of_node = {}
+    for volume in femmesh.Volumes:
+        corners = femmesh.getElementNodes(volume)[:4]
+        centroid = sum((femmesh.Nodes[n] for n in corners), FreeCAD.Vector()) * 0.25
+        solid = next(k for k, s in enumerate(solids) if s.isInside(centroid, 1e-9, True))
+        for node in corners:
+            solids_of_node.setdefault(node, set()).add(solid)
+    for name in interfaces:
+        face = fragments.Shape.Faces[int(name[4:]) - 1]
+        sides = {k for k, s in enumerate(solids) if any(face.isSame(f) for f in s.Faces)}
+        corner_nodes = {n for n in node_group(femmesh, name) if n in solids_of_node}
+        # One node, the elements of both solids around it: nothing is doubled on the interface.
+        assert corner_nodes and all(solids_of_node[n] >= sides for n in corner_nodes), name
+
+
+def test_calculix_solves_the_two_material_part(cylinder_through_plate):
+    _, _, mesh, _, result = cylinder_through_plate
+    displacements = result.DisplacementLengths
+    assert len(displacements) == mesh.FemMesh.NodeCount
+    assert 0 < max(displacements) < 0.01  # mm; 1 MPa on a 2 mm radius aluminium post
+
+
+def test_touching_solids_are_made_to_share_their_faces(doc):
+    """A compound of two boxes that touch (the small one on the big one's top) shares no B-rep face:
+    the general fuse splits the big box's top; groups keep the compound's own face names."""
+    compound = Part.makeCompound([Part.makeBox(10, 10, 5), Part.makeBox(6, 6, 5, FreeCAD.Vector(2, 2, 5))])
+    part = add_part(doc, compound)
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st")
+    stats = json.loads(mesh.MeshStatistics)["native"]
+    assert stats["interface_faces"] == ["Face6", "Face11"]  # the big box's top, the small one's bottom
+    for number, solid in enumerate(compound.Solids, start=1):
+        assert stats["mesh_volume_per_solid"][str(number)] == pytest.approx(solid.Volume, rel=1e-6)
+    femmesh = mesh.FemMesh
+    # The big top face holds the interface and the ring around it; FreeCAD finds all its nodes.
+    assert node_group(femmesh, "Face6") == set(femmesh.getNodesByFace(compound.Faces[5]))
+    assert node_group(femmesh, "Face11") <= node_group(femmesh, "Face6")
+    assert set(volume_groups(femmesh)) == {"Solid1", "Solid2"}
+
+
+def test_overlapping_solids_are_fragmented_on_request(doc):
+    boxes = Part.makeCompound([Part.makeBox(10, 10, 10), Part.makeBox(10, 10, 10, FreeCAD.Vector(5, 0, 0))])
+    part = add_part(doc, boxes)
+    with pytest.raises(freecad_mesher.MeshingError, match=r"Solid1 and Solid2 overlap by 500 mm\^3"):
+        freecad_mesher.make_mesh(doc, part, max_size=3.0, element_order="1st")
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=3.0, element_order="1st", fragment_overlaps=True)
+    stats = json.loads(mesh.MeshStatistics)["native"]
+    assert len(stats["mesh_volume_per_solid"]) == 3  # the two ends and the common part
+    assert stats["mesh_volume"] == pytest.approx(1500.0, rel=1e-6)

@@ -1,0 +1,46 @@
+"""FreeCAD's multi-material examples with our mesh in place of theirs, solved by CalculiX.
+
+References: FreeCAD's own Gmsh tool (FemMeshGmsh, 2nd order, PyPI gmsh 4.15.2) on the same
+documents, run by `bench/multi_solid_examples.py --gmsh 1.25` / `--gmsh 1` on this machine:
+- material_multiple_bendingbeam_fiveboxes: CharacteristicLengthMax 1.25, 43,047 nodes, max
+  displacement 1.03959 mm (Gmsh at 2: 1.03605; FreeCAD's shipped mesh: see the bench script);
+- thermomech_bimetall: CharacteristicLengthMax 1, 16,425 nodes, 5.70198 mm (its shipped mesh
+  gives 5.69657 with CalculiX 2.20; the example's docstring quotes 7.15 from another set-up).
+"""
+import sys
+
+import pytest
+
+import FreeCAD
+from femmesh import meshtools
+
+import freecad_mesher
+from conftest import FREECAD_SHARE
+from freecad_mesher.app.calculix import run_static_analysis
+
+sys.path.append(f"{FREECAD_SHARE}/Mod/Part")  # BOPTools, which the examples import
+
+GMSH_REFERENCE_MM = {"material_multiple_bendingbeam_fiveboxes": 1.03959, "thermomech_bimetall": 5.70198}
+OUR_SIZE = {"material_multiple_bendingbeam_fiveboxes": 4.0, "thermomech_bimetall": 3.0}
+
+
+@pytest.mark.parametrize("example", sorted(GMSH_REFERENCE_MM))
+def test_example_with_our_mesh_is_within_two_percent_of_fine_gmsh(example, tmp_path):
+    module = __import__(f"femexamples.{example}", fromlist=["setup"])
+    doc = module.setup()
+    try:
+        part = next(o for o in doc.Objects if o.Name in ("CompSolid", "BooleanFragments"))
+        mesh = freecad_mesher.make_mesh(doc, part, max_size=OUR_SIZE[example], element_order="2nd",
+                                        analysis=doc.Analysis)
+        materials = [{"Object": m} for m in doc.Analysis.Group if m.isDerivedFrom("App::MaterialObjectPython")]
+        # One volume group per material, holding all the mesh's volumes between them: FreeCAD's
+        # CalculiX writer uses them instead of searching each solid's elements.
+        assert meshtools.get_femelement_sets_from_group_data(mesh.FemMesh, materials) is True
+        result = run_static_analysis(doc.Analysis, str(tmp_path))
+        displacement = max(result.DisplacementLengths)
+        reference = GMSH_REFERENCE_MM[example]
+        print(f"{example}: {mesh.FemMesh.NodeCount} nodes, max displacement {displacement:.5f} mm, "
+              f"Gmsh reference {reference} ({100 * (displacement / reference - 1):+.2f} %)")
+        assert displacement == pytest.approx(reference, rel=0.02)
+    finally:
+        FreeCAD.closeDocument(doc.Name)
