@@ -164,3 +164,12 @@ def test_overlapping_solids_are_fragmented_on_request(doc):
     stats = json.loads(mesh.MeshStatistics)["native"]
     assert len(stats["mesh_volume_per_solid"]) == 3  # the two ends and the common part
     assert stats["mesh_volume"] == pytest.approx(1500.0, rel=1e-6)
+
+
+def test_patch_subdomains_round_trip_through_medit(tmp_path):
+    from freecad_mesher.core.medit import MeditMesh, read_mesh, write_mesh
+    mesh = MeditMesh(vertices=np.eye(3), vertex_refs=np.zeros(3, dtype=np.int64),
+                     triangles=np.array([[0, 1, 2]]), triangle_refs=np.array([4]),
+                     patch_subdomains=np.array([[4, 1, 2]]))
+    write_mesh(tmp_path / "two.mesh", mesh)
+    assert read_mesh(tmp_path / "two.mesh").patch_subdomains.tolist() == [[4, 1, 2]]

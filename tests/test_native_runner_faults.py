@@ -12,7 +12,7 @@ from freecad_mesher.core.errors import (
 from freecad_mesher.core.native_runner import find_executable, run_mesher
 
 
-def fake_mesher(tmp_path, body, version="fcm-tet 9.9.9 exchange=1"):
+def fake_mesher(tmp_path, body, version="fcm-tet 9.9.9 exchange=2"):
     path = tmp_path / "fcm-tet"
     path.write_text(f'#!/bin/sh\nif [ "$1" = --version ]; then echo "{version}"; exit 0; fi\n{body}\n')
     path.chmod(0o755)

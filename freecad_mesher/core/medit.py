@@ -90,6 +90,8 @@ def read_mesh(path):
             indices = _table(take(count), count, 1, path)[:, 0].astype(np.int64) - 1
             if keyword == "Corners":
                 mesh.corners = indices
+        elif keyword == "PatchSubdomains":
+            mesh.patch_subdomains = _table(take(count * 3), count, 3, path).astype(np.int64)
         elif keyword in _ELEMENTS:
             width, attribute, refs_attribute = _ELEMENTS[keyword]
             table = _table(take(count * (width + 1)), count, width + 1, path).astype(np.int64)
