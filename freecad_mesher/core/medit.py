@@ -28,6 +28,8 @@ class MeditMesh:
     tetrahedra: np.ndarray = field(default_factory=lambda: np.zeros((0, 4), dtype=np.int64))
     tetrahedron_refs: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     corners: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    # (patch, inner, outer) rows: multi-solid input (native/README.md, PatchSubdomains)
+    patch_subdomains: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype=np.int64))
 
 
 def write_mesh(path, mesh):
@@ -41,6 +43,9 @@ def write_mesh(path, mesh):
         if len(mesh.corners):
             out.write(f"Corners\n{len(mesh.corners)}\n")
             np.savetxt(out, np.asarray(mesh.corners).reshape(-1, 1) + 1, fmt="%d")
+        if len(mesh.patch_subdomains):
+            out.write(f"PatchSubdomains\n{len(mesh.patch_subdomains)}\n")
+            np.savetxt(out, np.asarray(mesh.patch_subdomains), fmt="%d")
         out.write("End\n")
 
 
@@ -85,6 +90,8 @@ def read_mesh(path):
             indices = _table(take(count), count, 1, path)[:, 0].astype(np.int64) - 1
             if keyword == "Corners":
                 mesh.corners = indices
+        elif keyword == "PatchSubdomains":
+            mesh.patch_subdomains = _table(take(count * 3), count, 3, path).astype(np.int64)
         elif keyword in _ELEMENTS:
             width, attribute, refs_attribute = _ELEMENTS[keyword]
             table = _table(take(count * (width + 1)), count, width + 1, path).astype(np.int64)
