@@ -52,7 +52,7 @@ def flat_pyramid():
 
 def needle_tetrahedron():
     """A valid, closed B-rep tetrahedron with one corner 1e-9 mm from the opposite edge: its faces
-    are valid, but the needle face's triangulation does not close the surface."""
+    are valid, but BRepMesh gives the needle face (Face1) no triangles."""
     a, b, c, d = (FreeCAD.Vector(*p) for p in ((0, 0, 0), (10, 0, 0), (5, 1e-9, 0), (5, 5, 10)))
     shape = Part.Shape()
     shape.makeShapeFromMesh(Mesh.Mesh([[a, c, b], [a, b, d], [b, c, d], [c, a, d]]).Topology, 1e-12)
@@ -73,7 +73,7 @@ ERRORS = {
     "edges far shorter than the elements": (sliver_step, r"shorter than min_size = 0.04 mm: Edge\d+ \(0.0001 mm\)"),
     "zero-volume solid": (flat_pyramid, "has volume 0: it is inverted or flat"),
     "valid faces, open tessellation": (needle_tetrahedron,
-                                       r"the surface is open: .* of Face\d+ has no neighbouring triangle"),
+                                       "Face1 could not be tessellated"),
     "solid and a loose face": (lambda: box_with_loose(Part.makePlane(5, 5, FreeCAD.Vector(20, 0, 0))),
                                "holds Face7 outside its solid"),
     "solid and a loose edge": (lambda: box_with_loose(Part.makeLine((20, 0, 0), (25, 0, 0))),
