@@ -199,9 +199,6 @@ def test_a_step_file_with_a_gap_is_refused_and_the_document_kept(doc, tmp_path):
     assert [o.Name for o in doc.Objects] == before
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "take_inventory (app/inventory.py) says 'an open shell' without naming the free edges; "
-    "Shell.getFreeEdges() lists them"))
 def test_a_step_file_with_a_gap_names_the_free_edges(doc, tmp_path):
     part = add_part(doc, step_file_with_a_gap(tmp_path), "Gap")
     with pytest.raises(freecad_mesher.InvalidGeometryError, match=r"free edges?.*Edge\d+"):
@@ -217,10 +214,8 @@ OUT_OF_RANGE_CRITERIA = [
     ("seed", -1, "seed must be a non-negative integer, got -1"),
     ("seed", 1.5, "seed must be a non-negative integer, got 1.5"),
     ("seed", "7", "seed must be a non-negative integer, got '7'"),
-    ("max_tets", -5, "max_tets must be a non-negative integer, got -5"),
-    pytest.param("max_tets", 0, "max_tets must be", marks=pytest.mark.xfail(strict=True, reason=(
-        "core/parameters.py accepts max_tets = 0 (only 'non-negative'); the size check then refuses "
-        "every shape with 'more than max_tets = 0' instead of naming the bad value"))),
+    ("max_tets", -5, "max_tets must be a positive integer, got -5"),
+    ("max_tets", 0, "max_tets must be a positive integer, got 0"),
     ("time_limit_s", 0, "time_limit_s must be positive, got 0"),
     ("time_limit_s", -1.0, "time_limit_s must be positive, got -1.0"),
     ("memory_limit_mb", 16, "memory_limit_mb must be an integer of at least 64, got 16"),

@@ -115,9 +115,7 @@ def mesher_children():
 CANCEL_MOMENTS = [
     "inventory",  # before the native mesher starts
     "refine",  # the native mesher's Delaunay refinement
-    pytest.param("snapping", marks=pytest.mark.xfail(strict=True, reason=(
-        "app/pipeline.py polls should_cancel only while the native process runs, not during "
-        "snapping and curving after it; a cancel there is ignored and the mesh is stored"))),
+    "snapping",  # the Python stages after it
 ]
 
 

@@ -70,11 +70,7 @@ def tiny_disk(tmp_path, request):
 # The cylinder's input.mesh is about 20 kB and its output.mesh about 260 kB at max_size 1.
 @pytest.mark.parametrize("tiny_disk, message", [
     (8 * 1024, "RAISED MeshingError cannot write the mesher input in"),
-    pytest.param(64 * 1024, "RAISED MeshingLimitError the mesher could not write its output",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "on ENOSPC fcm-tet reports `ERROR file: error while writing '.../output.mesh'` "
-                     "with exit 3 (native/src/main.cpp, medit_io.cpp: no errno text), which "
-                     "core/native_runner.py raises as InvalidParameterError without the disk hint"))),
+    (64 * 1024, "RAISED MeshingLimitError the mesher could not write its output"),
 ], ids=["input file", "output file"], indirect=["tiny_disk"])
 def test_a_really_full_disk_is_reported_and_the_document_is_kept(tiny_disk, message):
     out = run_child(1.0, environment={"TMPDIR": tiny_disk})
@@ -83,11 +79,6 @@ def test_a_really_full_disk_is_reported_and_the_document_is_kept(tiny_disk, mess
     assert os.listdir(tiny_disk) == []  # the exchange folder is removed
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "core/native_runner.py reads the mesher's stdout as strict UTF-8 (Popen text=True): the "
-    "PROGRESS line naming input.mesh kills the stdout reader thread, the STATS line is never read "
-    "and the run fails with 'finished without reporting its statistics'; errors='replace' fixes it "
-    "(checked in a scratch copy)"))
 def test_a_temporary_folder_whose_name_is_not_utf8_still_meshes(tmp_path):
     folder = os.fsencode(tmp_path) + b"/tmp\xe9"  # a Latin-1 name, as older systems make them
     os.mkdir(folder)

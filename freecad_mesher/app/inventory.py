@@ -77,8 +77,8 @@ def take_inventory(shape, fragment_overlaps=False):
         kind = "a single face" if len(shape.Faces) == 1 else (
             "an open shell" if any(not s.isClosed() for s in shape.Shells) else "a shell, not a solid")
         raise InvalidGeometryError(
-            f"the shape is {kind} ({len(shape.Faces)} face(s)) and encloses no volume; "
-            f"make a solid from it first (Part > Convert to solid)"
+            f"the shape is {kind} ({len(shape.Faces)} face(s)) and encloses no volume"
+            f"{_free_edges_text(shape)}; make a solid from it first (Part > Convert to solid)"
         )
     for number, solid in enumerate(solids, start=1):
         _check_solid(solid, f"Solid{number}" if len(solids) > 1 else "the solid")
@@ -90,6 +90,17 @@ def take_inventory(shape, fragment_overlaps=False):
     inventory.face_edges = _face_edge_numbers(inventory)
     inventory.face_solids = _face_solid_numbers(inventory)
     return inventory
+
+
+def _free_edges_text(shape):
+    """The edges bounding a single face: where the shell is open (seams are not free)."""
+    free = [edge for shell in shape.Shells for edge in shell.getFreeEdges().Edges]
+    names = [f"Edge{number}" for number, edge in enumerate(shape.Edges, start=1)
+             if any(edge.isSame(other) for other in free)]
+    if not names:
+        return ""
+    listed = ", ".join(names[:8]) + (f" and {len(names) - 8} more" if len(names) > 8 else "")
+    return f"; free edges (on one face only): {listed}; join the faces (Part > Shape builder)"
 
 
 def _check_solid(solid, name):

@@ -5,7 +5,8 @@ inventory -> tagged tessellation -> fcm-tet subprocess -> snapping and curving -
 import os
 import tempfile
 
-from ..core.errors import InvalidParameterError, MesherCrashedError, MeshingError
+from ..core.errors import (InvalidParameterError, MesherCrashedError, MeshingCancelledError,
+                           MeshingError)
 from ..core.medit import read_mesh, write_mesh
 from ..core.native_runner import run_mesher
 from .inventory import take_inventory
@@ -76,6 +77,7 @@ def _mesh_in(folder, inventory, surface, local_sizes, parameters, report, should
     native_mesh = read_mesh(output_path)
     if len(native_mesh.tetrahedra) == 0:
         raise MesherCrashedError("the mesher returned no tetrahedra")
+    _stop_if_cancelled(should_cancel)
     report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
     stats["tessellation_deflection"] = surface.deflection
     stats["psc_triangles"] = len(surface.triangles)
@@ -92,4 +94,11 @@ def _mesh_in(folder, inventory, surface, local_sizes, parameters, report, should
         stats["interface_faces"] = [f"Face{k}" for k in sorted(
             {k for n in inventory.interface_faces for k in inventory.source_names("Face", n)})]
     volume_mesh.inventory = inventory
+    _stop_if_cancelled(should_cancel)
     return volume_mesh
+
+
+def _stop_if_cancelled(should_cancel):
+    """The native run polls should_cancel itself; the Python stages after it check here."""
+    if should_cancel is not None and should_cancel():
+        raise MeshingCancelledError("meshing was cancelled; the previous mesh is kept")

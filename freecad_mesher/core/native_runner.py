@@ -75,6 +75,7 @@ def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
         stderr=subprocess.PIPE,
         stdin=subprocess.DEVNULL,
         text=True,
+        errors="replace",  # a non-UTF-8 byte (a path, a section name) must not kill a reader
         preexec_fn=_limit_memory(memory_limit_mb),
         start_new_session=True,  # a kill reaches the mesher and nothing else
     )
@@ -97,7 +98,9 @@ def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
             if line is not None:
                 stats = _handle_line(line, progress) or stats
             elif process.poll() is not None and not readers[0].is_alive():
-                break
+                if lines.empty():  # the reader may have posted STATS after the timeout
+                    break
+                continue
             if should_cancel is not None and should_cancel():
                 _kill(process)
                 raise MeshingCancelledError("meshing was cancelled; the previous mesh is kept")
@@ -131,11 +134,16 @@ def _handle_line(line, progress):
 
 
 def _result(returncode, stats, stderr_lines, memory_limit_mb):
-    message = _error_message(stderr_lines)
+    kind, message = _error_line(stderr_lines)
     if returncode == 0:
         if stats is None:
             raise MesherCrashedError("the mesher finished without reporting its statistics")
         return stats
+    if kind == "file" and "writing" in message:
+        raise MeshingLimitError(
+            f"the mesher could not write its output ({message}); "
+            f"free disk space in the temporary folder or point TMPDIR elsewhere"
+        )
     if returncode in _EXIT_ERRORS:
         raise _EXIT_ERRORS[returncode](message or f"the mesher refused the input (exit {returncode})")
     if "out of memory" in message or "bad_alloc" in message or (
@@ -158,11 +166,12 @@ def _result(returncode, stats, stderr_lines, memory_limit_mb):
     raise MesherCrashedError(message or f"the mesher failed with exit code {returncode}")
 
 
-def _error_message(stderr_lines):
+def _error_line(stderr_lines):
+    """(kind, text) of the last `ERROR <kind>: <text>` line; (None, the last lines) without one."""
     errors = [line for line in stderr_lines if line.startswith("ERROR ")]
     chosen = errors[-1][len("ERROR "):] if errors else "\n".join(stderr_lines[-5:])
     kind, separator, text = chosen.partition(": ")
-    return text if separator and " " not in kind else chosen
+    return (kind, text) if separator and " " not in kind else (None, chosen)
 
 
 def _limit_memory(memory_limit_mb):

@@ -61,10 +61,11 @@ class MeshParameters:
             if value < 1.0:
                 raise InvalidParameterError(f"{name} must be at least 1.0, got {value:g}")
             setattr(self, name, value)
-        for name in ("seed", "max_tets"):
+        for name, least in (("seed", 0), ("max_tets", 1)):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-                raise InvalidParameterError(f"{name} must be a non-negative integer, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+                kind = "a non-negative" if least == 0 else "a positive"
+                raise InvalidParameterError(f"{name} must be {kind} integer, got {value!r}")
         if self.time_limit_s is not None:
             self.time_limit_s = _positive_length("time_limit_s", self.time_limit_s)
         if self.memory_limit_mb is not None and (
