@@ -43,6 +43,7 @@ target_link_libraries(fcm-tet PRIVATE fcm_mesher)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(aniso)
 
 # libFuzzer target for the reader + PSC validation (fuzz/README section); clang only, off by default.
 option(FCM_BUILD_FUZZER "Build the libFuzzer target fuzz_medit_reader (clang)" OFF)
