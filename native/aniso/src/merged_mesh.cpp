@@ -1,0 +1,136 @@
+#include "merged_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace aniso {
+
+namespace {
+using Face = std::array<int, 3>;
+
+Vec3 point_of(const fcm::MeditMesh& mesh, int i) {
+  return Vec3(mesh.points[3 * i], mesh.points[3 * i + 1], mesh.points[3 * i + 2]);
+}
+}  // namespace
+
+fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
+  const Domain& domain = stars.domain();
+  std::vector<TetKey> cells = stars.consistent_cells();
+  std::vector<int> new_id(stars.size(), -1);
+  fcm::MeditMesh mesh;
+  auto id_of = [&](int site) {
+    if (new_id[std::size_t(site)] < 0) {
+      new_id[std::size_t(site)] = int(mesh.vertex_count());
+      const Site& s = stars.site(site);
+      for (int k = 0; k < 3; ++k) mesh.points.push_back(s.point(k));
+      mesh.point_refs.push_back(s.kind == SiteKind::corner ? s.feature : 0);
+      if (s.kind == SiteKind::corner) mesh.corners.push_back(new_id[std::size_t(site)]);
+    }
+    return new_id[std::size_t(site)];
+  };
+  // Faces seen once are boundary faces; keep each with its cell's fourth vertex for orientation.
+  std::map<Face, std::pair<int, std::array<int, 4>>> faces;
+  for (const TetKey& key : cells) {
+    std::array<int, 4> t{id_of(key[0]), id_of(key[1]), id_of(key[2]), id_of(key[3])};
+    Vec3 a = point_of(mesh, t[0]), b = point_of(mesh, t[1]), c = point_of(mesh, t[2]), d = point_of(mesh, t[3]);
+    if ((b - a).cross(c - a).dot(d - a) < 0) std::swap(t[2], t[3]);
+    mesh.tetrahedra.insert(mesh.tetrahedra.end(), t.begin(), t.end());
+    mesh.tetrahedron_refs.push_back(1);
+    static const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // outward
+    for (const auto& f : kFace) {
+      Face sorted{t[f[0]], t[f[1]], t[f[2]]};
+      std::sort(sorted.begin(), sorted.end());
+      auto& entry = faces[sorted];
+      ++entry.first;
+      entry.second = {t[f[0]], t[f[1]], t[f[2]], 0};
+    }
+  }
+  double off_surface = 0;
+  double diagonal = (domain.box_max() - domain.box_min()).norm();
+  std::map<std::pair<int, int>, std::vector<int>> patches_of_edge;
+  for (const auto& [sorted, entry] : faces) {
+    if (entry.first != 1) continue;
+    const auto& f = entry.second;
+    Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
+    SurfacePoint nearest = domain.nearest_on_patches(centroid);
+    if (nearest.distance > 1e-3 * diagonal) ++off_surface;
+    mesh.triangles.insert(mesh.triangles.end(), {f[0], f[1], f[2]});
+    mesh.triangle_refs.push_back(nearest.feature);
+    for (int i = 0; i < 3; ++i) {
+      int a = f[i], b = f[(i + 1) % 3];
+      patches_of_edge[{std::min(a, b), std::max(a, b)}].push_back(nearest.feature);
+    }
+  }
+  // Crease edges: between two patches, both ends on creases or corners.
+  std::vector<int> on_feature_line(mesh.vertex_count(), 0);
+  for (std::size_t s = 0; s < stars.size(); ++s)
+    if (new_id[s] >= 0)
+      on_feature_line[std::size_t(new_id[s])] =
+          stars.site(int(s)).kind == SiteKind::corner || stars.site(int(s)).kind == SiteKind::crease;
+  for (const auto& [edge, patches] : patches_of_edge) {
+    if (patches.size() != 2 || patches[0] == patches[1]) continue;
+    if (!on_feature_line[std::size_t(edge.first)] || !on_feature_line[std::size_t(edge.second)]) continue;
+    if (!domain.has_creases()) continue;
+    Vec3 middle = 0.5 * (point_of(mesh, edge.first) + point_of(mesh, edge.second));
+    mesh.edges.insert(mesh.edges.end(), {edge.first, edge.second});
+    mesh.edge_refs.push_back(domain.nearest_on_creases(middle).feature);
+  }
+  statistics.set("boundary_triangles", double(mesh.triangle_count()));
+  statistics.set("boundary_triangles_off_surface", off_surface);
+  statistics.set("crease_edges", double(mesh.edge_count()));
+  statistics.set("corners", double(mesh.corners.size()));
+  return mesh;
+}
+
+void add_metric_statistics(const fcm::MeditMesh& mesh, const MetricField& field, fcm::Statistics& statistics) {
+  std::vector<Metric> metric;
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) metric.push_back(field.at(point_of(mesh, int(i))));
+  std::set<std::pair<int, int>> edges;
+  double q_min = 1e300, q_sum = 0;
+  long q_under = 0;
+  const double regular_volume = 1.0 / (6.0 * std::sqrt(2.0));
+  for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t) {
+    const int* v = &mesh.tetrahedra[4 * t];
+    int largest = v[0];
+    for (int i = 0; i < 4; ++i) {
+      if (metric[std::size_t(v[i])].determinant() > metric[std::size_t(largest)].determinant()) largest = v[i];
+      for (int j = i + 1; j < 4; ++j) edges.insert({std::min(v[i], v[j]), std::max(v[i], v[j])});
+    }
+    const Metric& m = metric[std::size_t(largest)];
+    Vec3 p[4];
+    for (int i = 0; i < 4; ++i) p[i] = point_of(mesh, v[i]);
+    double volume = std::abs((p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0])) / 6.0 * std::sqrt(m.determinant());
+    double mean_square = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) mean_square += std::pow(m.length(p[j] - p[i]), 2) / 6.0;
+    double q = std::pow(volume / regular_volume, 2.0 / 3.0) / mean_square;
+    q_min = std::min(q_min, q);
+    q_sum += q;
+    if (q < 0.49) ++q_under;
+  }
+  long in_range = 0;
+  double l_min = 1e300, l_max = 0, l_sum = 0;
+  for (const auto& [a, b] : edges) {
+    Vec3 d = point_of(mesh, b) - point_of(mesh, a);
+    double la = metric[std::size_t(a)].length(d), lb = metric[std::size_t(b)].length(d);
+    double l = std::abs(la - lb) > 1e-3 ? (la - lb) / std::log(la / lb) : 0.5 * (la + lb);
+    in_range += l >= 1.0 / std::sqrt(2.0) && l <= std::sqrt(2.0);
+    l_min = std::min(l_min, l);
+    l_max = std::max(l_max, l);
+    l_sum += l;
+  }
+  double n_edges = double(std::max<std::size_t>(edges.size(), 1));
+  double n_tets = double(std::max<std::size_t>(mesh.tetrahedron_count(), 1));
+  statistics.set("metric_edges", double(edges.size()));
+  statistics.set("metric_edge_share_in_range", double(in_range) / n_edges);
+  statistics.set("metric_edge_length_min", edges.empty() ? 0 : l_min);
+  statistics.set("metric_edge_length_max", l_max);
+  statistics.set("metric_edge_length_mean", l_sum / n_edges);
+  statistics.set("metric_quality_min", mesh.tetrahedron_count() ? q_min : 0);
+  statistics.set("metric_quality_mean", q_sum / n_tets);
+  statistics.set("metric_tets_quality_under_0_49", double(q_under));
+}
+
+}  // namespace aniso

@@ -1,0 +1,17 @@
+#pragma once
+// Output (paper section 4.3): once the stars are consistent, the cells held by all four of their
+// vertices' stars form the mesh. Boundary triangles (faces of one merged cell) take the patch of
+// the nearest PSC triangle; boundary edges between two patches whose ends lie on creases take the
+// nearest crease's id; corners keep their B-rep vertex. Measures follow DESIGN.md section 7.
+#include "fcm/medit_mesh.h"
+#include "fcm/mesher.h"
+#include "star_set.h"
+
+namespace aniso {
+
+fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics);
+
+// DESIGN.md 7: edge length in the metric (UGAWG), share in [1/sqrt2, sqrt2], quality in the metric.
+void add_metric_statistics(const fcm::MeditMesh& mesh, const MetricField& field, fcm::Statistics& statistics);
+
+}  // namespace aniso

@@ -1,0 +1,130 @@
+#include "metric_field.h"
+
+#include "delaunay_types.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "fcm/input_error.h"
+#include "fcm/medit_mesh.h"
+
+namespace aniso {
+
+namespace {
+
+using Background = IdDelaunay;
+
+[[noreturn]] void file_error(const std::string& message) {
+  throw fcm::InputError(fcm::InputErrorKind::file, message);
+}
+
+class ConstantField : public MetricField {
+ public:
+  explicit ConstantField(const Mat3& m) : metric_(m) {}
+  Metric at(const Vec3&) const override { return metric_; }
+
+ private:
+  Metric metric_;
+};
+
+class BackgroundField : public MetricField {
+ public:
+  BackgroundField(const std::vector<Vec3>& points, std::vector<Mat3> logs) : logs_(std::move(logs)) {
+    std::vector<std::pair<Kernel::Point_3, int>> sites;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      sites.emplace_back(Kernel::Point_3(points[i].x(), points[i].y(), points[i].z()), int(i));
+    triangulation_.insert(sites.begin(), sites.end());
+  }
+
+  Metric at(const Vec3& x) const override {
+    Kernel::Point_3 p(x.x(), x.y(), x.z());
+    if (triangulation_.dimension() < 3) return Metric(symmetric_exp(logs_[nearest(p)]));
+    auto cell = triangulation_.locate(p, hint_);
+    hint_ = cell;
+    if (triangulation_.is_infinite(cell)) return Metric(symmetric_exp(logs_[nearest(p)]));
+    // Barycentric coordinates from signed volumes.
+    Vec3 corner[4];
+    for (int i = 0; i < 4; ++i) {
+      const auto& q = cell->vertex(i)->point();
+      corner[i] = Vec3(q.x(), q.y(), q.z());
+    }
+    auto volume = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+      return (b - a).cross(c - a).dot(d - a);
+    };
+    double total = volume(corner[0], corner[1], corner[2], corner[3]);
+    Mat3 log_m = Mat3::Zero();
+    for (int i = 0; i < 4; ++i) {
+      Vec3 replaced[4] = {corner[0], corner[1], corner[2], corner[3]};
+      replaced[i] = x;
+      double weight = volume(replaced[0], replaced[1], replaced[2], replaced[3]) / total;
+      log_m += weight * logs_[cell->vertex(i)->info()];
+    }
+    return Metric(symmetric_exp(log_m));
+  }
+
+ private:
+  int nearest(const Kernel::Point_3& p) const { return triangulation_.nearest_vertex(p)->info(); }
+
+  Background triangulation_;
+  std::vector<Mat3> logs_;
+  mutable Background::Cell_handle hint_;
+};
+
+}  // namespace
+
+Mat3 checked_tensor(const double v[6], const std::string& what) {
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(v[i])) file_error(what + " has a non-finite entry");
+  Mat3 m;
+  m << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+  Eigen::SelfAdjointEigenSolver<Mat3> solver(m, Eigen::EigenvaluesOnly);
+  if (solver.eigenvalues().minCoeff() <= 0.0) {
+    std::ostringstream text;
+    text << what << " is not positive definite (smallest eigenvalue " << solver.eigenvalues().minCoeff() << ")";
+    file_error(text.str());
+  }
+  return m;
+}
+
+std::unique_ptr<MetricField> constant_metric_field(const Mat3& m) {
+  return std::make_unique<ConstantField>(m);
+}
+
+std::unique_ptr<MetricField> background_metric_field(const std::string& mesh_path,
+                                                     const std::string& sol_path) {
+  fcm::MeditMesh background = fcm::read_medit(mesh_path);
+  std::ifstream in(sol_path);
+  if (!in) file_error("cannot open the metric file " + sol_path);
+  std::string word;
+  long count = -1;
+  while (in >> word) {
+    if (word == "SolAtVertices") {
+      int fields = 0, type = 0;
+      if (!(in >> count >> fields >> type) || count < 0)
+        file_error(sol_path + ": SolAtVertices needs a count and a field description");
+      if (fields != 1 || type != 3)
+        file_error(sol_path + ": SolAtVertices must hold one symmetric tensor per vertex (\"1 3\"), got \"" +
+                   std::to_string(fields) + " " + std::to_string(type) + "\"");
+      break;
+    }
+  }
+  if (count < 0) file_error(sol_path + " has no SolAtVertices section");
+  if (std::size_t(count) != background.vertex_count())
+    file_error(sol_path + " holds " + std::to_string(count) + " tensors but " + mesh_path + " has " +
+               std::to_string(background.vertex_count()) + " vertices");
+  std::vector<Vec3> points;
+  std::vector<Mat3> logs;
+  for (long i = 0; i < count; ++i) {
+    double file_order[6];  // m11 m12 m22 m13 m23 m33
+    for (double& value : file_order)
+      if (!(in >> value)) file_error(sol_path + ": tensor " + std::to_string(i + 1) + " is truncated");
+    const double rows[6] = {file_order[0], file_order[1], file_order[3],
+                            file_order[2], file_order[4], file_order[5]};
+    logs.push_back(symmetric_log(checked_tensor(rows, sol_path + ": tensor " + std::to_string(i + 1))));
+    points.emplace_back(background.points[3 * i], background.points[3 * i + 1], background.points[3 * i + 2]);
+  }
+  return std::make_unique<BackgroundField>(points, std::move(logs));
+}
+
+}  // namespace aniso

@@ -1,0 +1,28 @@
+#pragma once
+// Constants of Algorithm 2 and Pick_valid (paper sections 4-5), in metric units: the target
+// element has unit edges in M, so the sizing field sf is 1 and alpha_0 is a circumradius bound.
+// The paper's termination conditions (18)-(19) need rho_0 and beta above 2 Gamma gamma_0^2,
+// which for a 100:1 field (Gamma = 100) are far from practical values; termination here rests on
+// `min_separation` (no two sites closer than this in the metric of the new one: a packing bound)
+// and on Pick_valid returning its best candidate after `pick_tries` (so every call ends).
+namespace aniso {
+
+struct Parameters {
+  double alpha0 = 0.8;          // rule (1): refine when r_v(tau) >= alpha0 (sf = 1)
+  double gamma0 = 1.5;          // rule (1): refine when the distortion of tau exceeds gamma0
+  double rho0 = 2.0;            // rule (2): radius-edge bound
+  double sigma0 = 0.2;          // rule (3): sliverity bound, (Vol / e^3)^(1/3); 0.49 = regular
+  double quality0 = 0.4;        // rule (3) too: mean-ratio quality in M_v below this (not in the
+                                // paper: its sigma misses wedges with one short edge)
+  double delta = 0.3;           // picking ratio: the picking region is B_v(c, delta r)
+  double beta = 2.5;            // hitting sets: only slivers / configurations with r <= beta r_v
+  double cosphericity = 1.03;   // quasi-cospherical: a site within [1/g, g] r' of a circumcenter
+  int pick_tries = 12;          // random points tried by Pick_valid
+  double min_separation = 0.2;  // metric distance under which no site is inserted
+  double boundary_snap = 0.5;   // x r_v: refinement points this close to the surface go onto it
+  double crease_spacing = 1.0;  // metric length between the initial crease samples
+  unsigned seed = 0;
+  long max_vertices = 2000000;
+};
+
+}  // namespace aniso

@@ -1,0 +1,44 @@
+#pragma once
+// Pick_valid (paper Algorithm 3, Definition 4.2): a random point of the picking region
+// P_v(tau) = B_v(c_v(tau), delta r_v(tau)) that no hitting set hits, i.e. whose own star would
+// hold no small sliver and no small quasi-cospherical configuration ("small": circumradius at
+// most beta r_v(tau)). Points leaving the domain or encroaching on it go onto the surface.
+#include <random>
+
+#include "parameters.h"
+#include "star_set.h"
+
+namespace aniso {
+
+struct Candidate {
+  bool valid = false;   // a site was found at all
+  Site site;
+  Star star;            // the site's tentative star (for Insert)
+  int hits = 0;         // hitting sets of the returned point (0 unless Pick_valid gave up)
+};
+
+class PointPicker {
+ public:
+  PointPicker(StarSet& stars, const Parameters& parameters);
+
+  // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m);
+  // false when p falls onto a corner's neighbourhood or too close to an existing site.
+  bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
+  // The circumcenter itself (rule 1), placed; false if unusable.
+  Candidate circumcenter(const StarCell& cell, const Metric& m);
+  Candidate pick_valid(const StarCell& cell, const Metric& m);
+
+  long fallbacks() const { return fallbacks_; }
+  long rejected() const { return rejected_; }
+
+ private:
+  int hits(const Star& star, const Site& p, double scale) const;
+  bool separated(const Star& star, const Site& p) const;
+
+  StarSet& stars_;
+  const Parameters& parameters_;
+  std::mt19937 random_;
+  long fallbacks_ = 0, rejected_ = 0;
+};
+
+}  // namespace aniso

@@ -1,0 +1,119 @@
+#include "refinement.h"
+
+#include <algorithm>
+#include <queue>
+
+namespace aniso {
+
+namespace {
+
+struct Entry {
+  int rule;
+  double radius;
+  int star;
+  TetKey key;
+  bool operator<(const Entry& o) const {  // std::priority_queue pops the largest
+    if (rule != o.rule) return rule > o.rule;
+    return radius < o.radius;
+  }
+};
+
+class Refiner {
+ public:
+  Refiner(StarSet& stars, const Parameters& parameters)
+      : stars_(stars), parameters_(parameters), picker_(stars, parameters) {}
+
+  // The first rule (1-4) that applies to `cell` of star v, 0 if none.
+  int rule_for(int v, const StarCell& cell) const {
+    const Site& center = stars_.site(v);
+    if (cell.radius >= parameters_.alpha0) return 1;
+    Vec3 p[4];
+    double distortion = 1.0;
+    for (int i = 0; i < 4; ++i) {
+      const Site& s = stars_.site(cell.key[i]);
+      p[i] = s.point;
+      if (cell.key[i] != v) distortion = std::max(distortion, aniso::distortion(center.metric, s.metric));
+    }
+    if (distortion > parameters_.gamma0) return 1;
+    CellShape shape = shape_in_metric(p, center.metric);
+    if (cell.radius > parameters_.rho0 * shape.shortest_edge) return 2;
+    if (shape.sliverity < parameters_.sigma0 || shape.mean_ratio < parameters_.quality0) return 3;
+    if (!stars_.consistent(cell.key)) return 4;
+    return 0;
+  }
+
+  void push_star(int v) {
+    for (const StarCell& cell : stars_.star(v).cells) {
+      if (!cell.in_domain) continue;
+      int rule = rule_for(v, cell);
+      if (rule) queue_.push({rule, cell.radius, v, cell.key});
+    }
+  }
+
+  void push_cell(const TetKey& key) {
+    const auto* owners = stars_.owners(key);
+    if (!owners || owners->size() == 4) return;
+    int v = owners->front();
+    const StarCell* cell = find(v, key);
+    if (cell) queue_.push({4, cell->radius, v, key});
+  }
+
+  const StarCell* find(int v, const TetKey& key) const {
+    for (const StarCell& cell : stars_.star(v).cells)
+      if (cell.key == key) return &cell;
+    return nullptr;
+  }
+
+  RefinementReport run(const Progress& progress) {
+    RefinementReport report;
+    for (std::size_t v = 0; v < stars_.size(); ++v) push_star(int(v));
+    long steps = 0;
+    while (!queue_.empty()) {
+      Entry e = queue_.top();
+      queue_.pop();
+      const StarCell* cell = find(e.star, e.key);
+      if (!cell || !cell->in_domain) continue;  // stale: the star changed since
+      int rule = rule_for(e.star, *cell);
+      if (rule == 0) continue;
+      if (rule != e.rule) {
+        queue_.push({rule, cell->radius, e.star, e.key});
+        continue;
+      }
+      if (long(stars_.size()) >= parameters_.max_vertices) {
+        report.limit_reached = true;
+        break;
+      }
+      const Metric& m = stars_.site(e.star).metric;
+      Candidate c = rule == 1 ? picker_.circumcenter(*cell, m) : Candidate();
+      if (!c.valid) c = picker_.pick_valid(*cell, m);
+      if (!c.valid) {
+        ++report.abandoned;
+        continue;
+      }
+      std::vector<int> seeds(e.key.begin(), e.key.end());
+      InsertResult inserted = stars_.insert(c.site, seeds, std::move(c.star));
+      ++report.insertions[rule];
+      for (int v : inserted.changed_stars) push_star(v);
+      for (const TetKey& key : inserted.changed_cells) push_cell(key);
+      if (progress && ++steps % 500 == 0)
+        progress("refine", long(stars_.size()), parameters_.max_vertices,
+                 "rule " + std::to_string(rule) + ", queue " + std::to_string(queue_.size()));
+    }
+    report.pick_fallbacks = picker_.fallbacks();
+    return report;
+  }
+
+ private:
+  StarSet& stars_;
+  const Parameters& parameters_;
+  PointPicker picker_;
+  std::priority_queue<Entry> queue_;
+};
+
+}  // namespace
+
+RefinementReport refine(StarSet& stars, const Parameters& parameters, const Progress& progress) {
+  return Refiner(stars, parameters).run(progress);
+}
+
+}  // namespace aniso

@@ -1,0 +1,262 @@
+#include "star_set.h"
+
+#include "delaunay_types.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+namespace aniso {
+
+namespace {
+using Delaunay = IdDelaunay;
+
+// First M_v-radius searched for a star's neighbours (unit edges: a refined star reaches ~1.6).
+constexpr double kFirstSearchRadius = 1.8;
+}  // namespace
+
+// ---- PointGrid ------------------------------------------------------------------------------
+
+PointGrid::PointGrid(const Vec3& low, const Vec3& high, int resolution)
+    : low_(low), high_(high), n_(resolution), buckets_(std::size_t(resolution) * resolution * resolution) {
+  cell_size_ = ((high - low) / resolution).cwiseMax(Vec3::Constant(1e-300));
+}
+
+std::array<int, 3> PointGrid::cell_of(const Vec3& p) const {
+  std::array<int, 3> c;
+  for (int i = 0; i < 3; ++i) c[i] = std::clamp(int((p(i) - low_(i)) / cell_size_(i)), 0, n_ - 1);
+  return c;
+}
+
+void PointGrid::add(int id, const Vec3& p) {
+  auto c = cell_of(p);
+  buckets_[(std::size_t(c[0]) * n_ + c[1]) * n_ + c[2]].push_back(id);
+  if (std::size_t(id) >= points_.size()) points_.resize(std::size_t(id) + 1);
+  points_[std::size_t(id)] = p;
+}
+
+void PointGrid::query(const Vec3& low, const Vec3& high, std::vector<int>& out) const {
+  auto a = cell_of(low), b = cell_of(high);
+  for (int i = a[0]; i <= b[0]; ++i)
+    for (int j = a[1]; j <= b[1]; ++j)
+      for (int k = a[2]; k <= b[2]; ++k)
+        for (int id : buckets_[(std::size_t(i) * n_ + j) * n_ + k]) {
+          const Vec3& p = points_[std::size_t(id)];
+          if ((p.array() >= low.array()).all() && (p.array() <= high.array()).all()) out.push_back(id);
+        }
+}
+
+bool PointGrid::covers_all(const Vec3& low, const Vec3& high) const {
+  return (low.array() <= low_.array()).all() && (high.array() >= high_.array()).all();
+}
+
+// ---- StarSet --------------------------------------------------------------------------------
+
+namespace {
+PointGrid grid_for(const Domain& domain) {
+  Vec3 margin = (domain.box_max() - domain.box_min()) * 1e-6 + Vec3::Constant(1e-12);
+  return PointGrid(domain.box_min() - margin, domain.box_max() + margin, 48);
+}
+}  // namespace
+
+StarSet::StarSet(const Domain& domain, const MetricField& field)
+    : domain_(domain), field_(field), grid_(grid_for(domain)) {}
+
+int StarSet::add_site(const Site& site) {
+  int id = int(sites_.size());
+  sites_.push_back(site);
+  stars_.emplace_back();
+  grid_.add(id, site.point);
+  return id;
+}
+
+Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
+  const Site& c = site(center);
+  std::vector<std::pair<Kernel::Point_3, int>> stretched;
+  stretched.reserve(candidates.size());
+  for (int id : candidates) {
+    Vec3 q = c.metric.stretched(site(id).point);
+    stretched.emplace_back(Kernel::Point_3(q.x(), q.y(), q.z()), id);
+  }
+  Delaunay dt(stretched.begin(), stretched.end());
+  Star star;
+  if (dt.dimension() < 3) {
+    star.exact = false;
+    return star;
+  }
+  Delaunay::Vertex_handle hub;
+  for (auto v : dt.finite_vertex_handles())
+    if (v->info() == center) hub = v;
+  if (hub == Delaunay::Vertex_handle()) {
+    star.exact = false;
+    return star;
+  }
+  std::vector<Delaunay::Cell_handle> cells;
+  dt.incident_cells(hub, std::back_inserter(cells));
+  std::unordered_set<int> link;
+  for (auto cell : cells) {
+    if (dt.is_infinite(cell)) {
+      // A hull facet of the local triangulation: either the domain's boundary or the edge of
+      // the searched region; the search must reach well past it (see star_from_neighbourhood).
+      for (int i = 0; i < 4; ++i) {
+        auto v = cell->vertex(i);
+        if (!dt.is_infinite(v))
+          star.hull_extent = std::max(star.hull_extent, c.metric.length(site(v->info()).point - c.point));
+      }
+      continue;
+    }
+    int ids[4];
+    Vec3 p[4];
+    for (int i = 0; i < 4; ++i) {
+      ids[i] = cell->vertex(i)->info();
+      p[i] = site(ids[i]).point;
+      if (ids[i] != center) link.insert(ids[i]);
+    }
+    StarCell sc;
+    sc.key = make_key(ids[0], ids[1], ids[2], ids[3]);
+    if (!metric_circumcenter(p, c.metric, sc.center, sc.radius)) {
+      star.exact = false;
+      continue;
+    }
+    sc.in_domain = domain_.inside(0.25 * (p[0] + p[1] + p[2] + p[3]));
+    star.reach = std::max(star.reach, c.metric.length(sc.center - c.point) + sc.radius);
+    star.cells.push_back(sc);
+  }
+  star.link.assign(link.begin(), link.end());
+  std::sort(star.link.begin(), star.link.end());
+  return star;
+}
+
+Star StarSet::star_from_neighbourhood(int center, double radius) const {
+  const Site& c = site(center);
+  std::vector<int> candidates;
+  for (;;) {
+    Vec3 half = c.metric.ball_box_half_extent(radius);
+    candidates.clear();
+    grid_.query(c.point - half, c.point + half, candidates);
+    // Keep the M_v-ball only (the box around an ellipsoid holds up to twice as many sites).
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](int id) {
+                       return c.metric.length(site(id).point - c.point) > radius;
+                     }), candidates.end());
+    if (std::find(candidates.begin(), candidates.end(), center) == candidates.end()) candidates.push_back(center);
+    Star star = build_star(center, candidates);
+    bool everything = grid_.covers_all(c.point - half, c.point + half);
+    // Exact when every circumball lies inside the searched M_v-ball (no other site can be in
+    // it) and the hull facets around v, if any, are well inside it (nothing found beyond them).
+    if ((star.exact && star.reach <= radius && 2.0 * star.hull_extent <= radius) || everything) {
+      star.exact = star.exact || everything;
+      return star;
+    }
+    radius = std::max({1.4 * radius, 1.05 * star.reach, 2.1 * star.hull_extent});
+  }
+}
+
+void StarSet::replace_star(int center, Star star, std::vector<TetKey>& changed) {
+  Star& old = stars_[std::size_t(center)];
+  std::unordered_set<TetKey, TetKeyHash> kept;
+  for (const StarCell& cell : star.cells)
+    if (cell.in_domain) kept.insert(cell.key);
+  for (const StarCell& cell : old.cells) {
+    if (!cell.in_domain || kept.count(cell.key)) continue;
+    auto it = owners_.find(cell.key);
+    if (it == owners_.end()) continue;
+    auto& list = it->second;
+    list.erase(std::remove(list.begin(), list.end(), center), list.end());
+    changed.push_back(cell.key);
+    if (list.empty()) owners_.erase(it);
+  }
+  std::unordered_set<TetKey, TetKeyHash> before;
+  for (const StarCell& cell : old.cells)
+    if (cell.in_domain) before.insert(cell.key);
+  for (const StarCell& cell : star.cells) {
+    if (!cell.in_domain || before.count(cell.key)) continue;
+    owners_[cell.key].push_back(center);
+    changed.push_back(cell.key);
+  }
+  old = std::move(star);
+}
+
+void StarSet::build_all_stars(const std::function<void(std::size_t)>& progress) {
+  std::vector<TetKey> changed;
+  for (std::size_t v = 0; v < sites_.size(); ++v) {
+    replace_star(int(v), star_from_neighbourhood(int(v), kFirstSearchRadius), changed);
+    if (progress && v % 256 == 0) progress(v);
+  }
+}
+
+Star StarSet::tentative_star(const Site& candidate) {
+  // The candidate takes the next id but stays out of the grid; nothing else sees it.
+  sites_.push_back(candidate);
+  Star star = star_from_neighbourhood(int(sites_.size()) - 1, kFirstSearchRadius);
+  sites_.pop_back();
+  return star;
+}
+
+std::vector<int> StarSet::stars_in_conflict(const Vec3& p, const std::vector<int>& seeds) const {
+  std::vector<int> result;
+  std::unordered_set<int> seen(seeds.begin(), seeds.end());
+  std::vector<int> queue(seeds.begin(), seeds.end());
+  while (!queue.empty()) {
+    int w = queue.back();
+    queue.pop_back();
+    if (!star(w).in_conflict(p, site(w).metric)) continue;
+    result.push_back(w);
+    for (int u : star(w).link)
+      if (seen.insert(u).second) queue.push_back(u);
+  }
+  std::sort(result.begin(), result.end());
+  return result;
+}
+
+InsertResult StarSet::insert(const Site& new_site, const std::vector<int>& seeds, Star own_star) {
+  InsertResult result;
+  std::vector<int> conflicting = stars_in_conflict(new_site.point, seeds);
+  int id = add_site(new_site);
+  result.site = id;
+  replace_star(id, std::move(own_star), result.changed_cells);
+  result.changed_stars.push_back(id);
+  // By Bowyer-Watson, the new cells of S_w are p joined to facets of old cells of S_w: the old
+  // link plus p are all the candidates S_w needs.
+  for (int w : conflicting) {
+    std::vector<int> candidates = star(w).link;
+    candidates.push_back(w);
+    candidates.push_back(id);
+    Star rebuilt = build_star(w, candidates);
+    rebuilt.exact = rebuilt.exact && star(w).exact;
+    replace_star(w, std::move(rebuilt), result.changed_cells);
+    result.changed_stars.push_back(w);
+  }
+  return result;
+}
+
+const std::vector<int>* StarSet::owners(const TetKey& key) const {
+  auto it = owners_.find(key);
+  return it == owners_.end() ? nullptr : &it->second;
+}
+
+bool StarSet::consistent(const TetKey& key) const {
+  const auto* list = owners(key);
+  return list && list->size() == 4;
+}
+
+std::size_t StarSet::inconsistent_stars() const {
+  std::unordered_set<int> stars;
+  for (const auto& [key, list] : owners_)
+    if (list.size() < 4) stars.insert(list.begin(), list.end());
+  return stars.size();
+}
+
+std::vector<TetKey> StarSet::consistent_cells() const {
+  std::vector<TetKey> cells;
+  for (const auto& [key, list] : owners_)
+    if (list.size() == 4) cells.push_back(key);
+  std::sort(cells.begin(), cells.end());
+  return cells;
+}
+
+double StarSet::min_separation(const Vec3& p, const Metric& m, const std::vector<int>& around) const {
+  double best = 1e300;
+  for (int id : around) best = std::min(best, m.length(site(id).point - p));
+  return best;
+}
+
+}  // namespace aniso

@@ -1,0 +1,23 @@
+# fcm-aniso on the PSCs of native/tests/make_psc.py (fixture psc_inputs of the parent tests).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(ANISO_PSC_DIR ${CMAKE_BINARY_DIR}/tests/psc)
+
+function(aniso_check name input)
+  add_test(NAME ${name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_aniso.py --fcm-aniso $<TARGET_FILE:fcm-aniso>
+                   --input ${ANISO_PSC_DIR}/${input}.mesh --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED psc_inputs TIMEOUT 120)
+endfunction()
+
+# The 10 mm cube: isotropic (h = 2) and stretched 4:1 (h = 2, 2, 0.5); zero inconsistent stars.
+aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25"
+            --expect-stat "metric_quality_min>=0.3")
+aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
+            --expect-stat "metric_edge_share_in_range>=0.85")
+# Curved patch (cylinder r 5, h 10) and a reflex crease (L prism), rotated stretch.
+aniso_check(aniso_cylinder cylinder --args "--metric 0.25,0,0,0.25,0,2")
+aniso_check(aniso_l_prism l_prism --args "--metric 0.3,0.2,0,0.3,0,0.25")
+# Bad metrics are parameter errors (exit 3) naming what is wrong.
+aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
+aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
+aniso_check(aniso_two_metrics cube --args "--metric 1,0,0,1,0,1 --metric-sol a.mesh a.sol" --expect-exit 3 --expect-message "exactly one")
