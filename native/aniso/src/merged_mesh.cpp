@@ -15,9 +15,53 @@ Vec3 point_of(const fcm::MeditMesh& mesh, int i) {
 }
 }  // namespace
 
+namespace {
+
+// Orientation of the cell (face, apex) seen from the sorted face: cells sharing a face must see
+// it from opposite sides.
+int side_of(const StarSet& stars, const Face& f, int apex) {
+  const Vec3& a = stars.site(f[0]).point;
+  double v = (stars.site(f[1]).point - a).cross(stars.site(f[2]).point - a).dot(stars.site(apex).point - a);
+  return v > 0 ? 1 : -1;
+}
+
+// The consistent cells, then (when inconsistencies are left) the inconsistent cells held by most
+// stars first, each taken only if every face stays shared by at most two cells on opposite sides.
+std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& statistics) {
+  std::vector<TetKey> cells = stars.consistent_cells();
+  std::map<Face, std::vector<int>> sides;  // face -> sides of the accepted cells on it
+  auto faces_of = [](const TetKey& k) {
+    return std::array<std::pair<Face, int>, 4>{{{{k[1], k[2], k[3]}, k[0]}, {{k[0], k[2], k[3]}, k[1]},
+                                                {{k[0], k[1], k[3]}, k[2]}, {{k[0], k[1], k[2]}, k[3]}}};
+  };
+  for (const TetKey& k : cells)
+    for (const auto& [face, apex] : faces_of(k)) sides[face].push_back(side_of(stars, face, apex));
+  auto candidates = stars.inconsistent_cells();
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  long repaired = 0;
+  for (const auto& [k, owners] : candidates) {
+    bool fits = true;
+    for (const auto& [face, apex] : faces_of(k)) {
+      auto it = sides.find(face);
+      if (it == sides.end()) continue;
+      if (it->second.size() >= 2 || it->second[0] == side_of(stars, face, apex)) fits = false;
+    }
+    if (!fits) continue;
+    for (const auto& [face, apex] : faces_of(k)) sides[face].push_back(side_of(stars, face, apex));
+    cells.push_back(k);
+    ++repaired;
+  }
+  statistics.set("inconsistent_cells", double(candidates.size()));
+  statistics.set("inconsistent_cells_merged", double(repaired));
+  return cells;
+}
+
+}  // namespace
+
 fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
   const Domain& domain = stars.domain();
-  std::vector<TetKey> cells = stars.consistent_cells();
+  std::vector<TetKey> cells = cells_to_output(stars, statistics);
   std::vector<int> new_id(stars.size(), -1);
   fcm::MeditMesh mesh;
   auto id_of = [&](int site) {

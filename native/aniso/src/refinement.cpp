@@ -37,8 +37,10 @@ class Refiner {
     if (distortion > parameters_.gamma0) return 1;
     CellShape shape = shape_in_metric(p, center.metric);
     if (cell.radius > parameters_.rho0 * shape.shortest_edge) return 2;
-    if (shape.sliverity < parameters_.sigma0 || shape.mean_ratio < parameters_.quality0) return 3;
-    if (!stars_.consistent(cell.key)) return 4;
+    if ((shape.sliverity < parameters_.sigma0 || shape.mean_ratio < parameters_.quality0) &&
+        cell.radius >= parameters_.sliver_min_radius)
+      return 3;
+    if (!stars_.consistent(cell.key) && cell.radius >= parameters_.inconsistency_min_radius) return 4;
     return 0;
   }
 

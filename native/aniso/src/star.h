@@ -36,7 +36,7 @@ struct Star {
   std::vector<int> link;         // the other vertices of those cells
   bool exact = true;             // false when the neighbourhood search hit its cap
   double reach = 0;              // max over cells of d_v(v, c) + r (M_v units)
-  double hull_extent = 0;        // max d_v(v, u) over hull facets (v, u, w) around v
+  double hull_extent = 0;        // max d_v(v, u) over hull facets (v, u, w) off the surface
 
   // True when p lies strictly inside the M_v-circumball of one of the cells.
   bool in_conflict(const Vec3& p, const Metric& m) const;

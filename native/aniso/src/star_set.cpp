@@ -95,13 +95,18 @@ Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
   std::unordered_set<int> link;
   for (auto cell : cells) {
     if (dt.is_infinite(cell)) {
-      // A hull facet of the local triangulation: either the domain's boundary or the edge of
-      // the searched region; the search must reach well past it (see star_from_neighbourhood).
+      // A hull facet of the local triangulation: the domain's boundary when its three vertices
+      // lie on the surface; otherwise the edge of the searched region, which must then reach
+      // well past it (see star_from_neighbourhood).
+      double extent = 0;
+      bool on_boundary = true;
       for (int i = 0; i < 4; ++i) {
         auto v = cell->vertex(i);
-        if (!dt.is_infinite(v))
-          star.hull_extent = std::max(star.hull_extent, c.metric.length(site(v->info()).point - c.point));
+        if (dt.is_infinite(v)) continue;
+        on_boundary = on_boundary && site(v->info()).kind != SiteKind::interior;
+        extent = std::max(extent, c.metric.length(site(v->info()).point - c.point));
       }
+      if (!on_boundary) star.hull_extent = std::max(star.hull_extent, extent);
       continue;
     }
     int ids[4];
@@ -253,10 +258,13 @@ std::vector<TetKey> StarSet::consistent_cells() const {
   return cells;
 }
 
-double StarSet::min_separation(const Vec3& p, const Metric& m, const std::vector<int>& around) const {
-  double best = 1e300;
-  for (int id : around) best = std::min(best, m.length(site(id).point - p));
-  return best;
+std::vector<std::pair<TetKey, int>> StarSet::inconsistent_cells() const {
+  std::vector<std::pair<TetKey, int>> cells;
+  for (const auto& [key, list] : owners_)
+    if (list.size() < 4) cells.emplace_back(key, int(list.size()));
+  std::sort(cells.begin(), cells.end());
+  return cells;
 }
+
 
 }  // namespace aniso

@@ -70,7 +70,8 @@ class StarSet {
   bool consistent(const TetKey& key) const;
   std::size_t inconsistent_stars() const;
   std::vector<TetKey> consistent_cells() const;
-  double min_separation(const Vec3& p, const Metric& m, const std::vector<int>& around) const;
+  // Restricted cells held by some but not all of their vertices' stars, with their owner count.
+  std::vector<std::pair<TetKey, int>> inconsistent_cells() const;
 
  private:
   Star build_star(int center, const std::vector<int>& candidates) const;
