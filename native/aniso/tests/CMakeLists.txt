@@ -10,7 +10,8 @@ function(aniso_check name input)
 endfunction()
 
 # The 10 mm cube: isotropic (h = 2) and stretched 4:1 (h = 2, 2, 0.5); zero inconsistent stars.
-aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25"
+# Sliver refinement down to r_v 0.5 (default 0.7, the cube-linear setting) lifts the worst quality.
+aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25 --sliver-min-radius 0.5"
             --expect-stat "metric_quality_min>=0.3")
 aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
             --expect-stat "metric_edge_share_in_range>=0.85")
