@@ -1,12 +1,18 @@
-"""The anisotropic CAD path on real FreeCAD: mesh_shape_anisotropic on a Part box with a 4:1
+"""The anisotropic CAD path on real FreeCAD: mesh_shape(metric=) on a Part box with a 4:1
 stretched metric, snapped boundary nodes FreeCAD's own getNodesByFace finds, tet4 and tet10."""
+import json
+
 import numpy as np
 import pytest
 
 import Part
 
-from freecad_mesher.app.anisotropic import mesh_shape_anisotropic
+import freecad_mesher
+from conftest import add_part
+
+from freecad_mesher.app.pipeline import mesh_shape
 from freecad_mesher.app.femmesh_writer import build_femmesh
+from freecad_mesher.app.mesh_regions import group_plan
 from freecad_mesher.app.self_check import check_constraint_nodes
 from freecad_mesher.core.errors import InvalidParameterError
 from freecad_mesher.core.metric import metric_measures, tensor_from_sizes
@@ -22,7 +28,7 @@ def box():
 
 @pytest.fixture(scope="module")
 def tet4_mesh(box):
-    return mesh_shape_anisotropic(box, MeshParameters(max_size=2.0, element_order="1st"), STRETCHED)
+    return mesh_shape(box, MeshParameters(max_size=2.0, element_order="1st"), metric=STRETCHED)
 
 
 def test_stars_are_consistent_and_edges_follow_the_metric(tet4_mesh):
@@ -40,17 +46,37 @@ def test_stars_are_consistent_and_edges_follow_the_metric(tet4_mesh):
 
 
 def test_freecad_finds_every_boundary_node_of_every_face(box, tet4_mesh):
-    femmesh = build_femmesh(tet4_mesh)
-    check_constraint_nodes(femmesh, box, tet4_mesh)  # raises naming the face that loses nodes
+    femmesh = build_femmesh(tet4_mesh, group_plan(tet4_mesh))
+    check_constraint_nodes(femmesh, tet4_mesh)  # raises naming the face that loses nodes
     assert femmesh.VolumeCount == len(tet4_mesh.volumes)
 
 
 def test_tet10_has_mid_nodes_and_the_cad_volume(box):
-    mesh = mesh_shape_anisotropic(box, MeshParameters(max_size=2.0, element_order="2nd"), STRETCHED)
+    mesh = mesh_shape(box, MeshParameters(max_size=2.0, element_order="2nd"), metric=STRETCHED)
     assert mesh.volumes.shape[1] == 10
     assert mesh.native_stats["mesh_volume"] == pytest.approx(box.Volume, rel=1e-6)
 
 
 def test_a_bad_metric_is_refused_before_any_work(box):
     with pytest.raises(InvalidParameterError, match="not positive definite"):
-        mesh_shape_anisotropic(box, MeshParameters(max_size=2.0), [[1, 0, 0], [0, 1, 0], [0, 0, -1]])
+        mesh_shape(box, MeshParameters(max_size=2.0), metric=[[1, 0, 0], [0, 1, 0], [0, 0, -1]])
+
+
+def test_make_mesh_takes_the_anisotropic_algorithm_and_remesh_keeps_it(doc):
+    part = add_part(doc, Part.makeBox(10, 10, 4), "Box")
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st",
+                                    algorithm="anisotropic", metric=STRETCHED)
+    assert mesh.Algorithm == "Anisotropic" and tuple(mesh.MetricSizes) == pytest.approx((2, 2, 0.5))
+    native = json.loads(mesh.MeshStatistics)["native"]
+    assert native["inconsistent_stars"] == 0 and mesh.FemMesh.VolumeCount == native["tets"]
+    mesh.MetricSizes = (2.0, 2.0, 1.0)  # half as anisotropic: fewer tets
+    freecad_mesher.remesh(mesh)
+    assert json.loads(mesh.MeshStatistics)["native"]["tets"] < native["tets"]
+
+
+def test_a_metric_for_the_interleaved_mesher_is_refused(doc):
+    part = add_part(doc, Part.makeBox(10, 10, 4), "Box")
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(InvalidParameterError, match="metric= applies to algorithm='anisotropic' only"):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, metric=STRETCHED)
+    assert [o.Name for o in doc.Objects] == before

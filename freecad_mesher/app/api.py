@@ -8,7 +8,7 @@ from ..core.errors import InvalidGeometryError, InvalidParameterError, MeshingEr
 from ..core.parameters import MeshParameters
 from .femmesh_quality import femmesh_quality
 from .femmesh_writer import build_femmesh
-from .mesh_object import create_mesh_object, is_interleaved_mesh
+from .mesh_object import create_mesh_object, is_interleaved_mesh, metric_argument, store_algorithm
 from .mesh_regions import add_edge_and_vertex_groups, group_plan, local_sizes_of, named_groups_of
 from . import preferences
 from .pipeline import mesh_shape
@@ -16,23 +16,25 @@ from .self_check import check_constraint_nodes, small_feature_hint
 
 
 def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progress=None,
-              should_cancel=None, **criteria):
+              should_cancel=None, algorithm="interleaved", metric=None, **criteria):
     """Create a mesh object for `part_obj`, mesh it, put it in `analysis` (replacing that
     analysis's mesh) and return it.
 
     max_size is a length in mm, or a string or Quantity with units ("5 mm"). Further criteria:
     min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
     time_limit_s, memory_limit_mb, local_sizes=[("Solid", 2, 1.5), ("Face", 3, "0.5 mm")],
-    fragment_overlaps (see README). On failure MeshingError is raised and the document is left
-    as it was.
+    fragment_overlaps (see README). algorithm="anisotropic" meshes with the star-set mesher,
+    whose sizes come from `metric` (a 3x3 tensor in mm^-2, a MEDIT .sol file; see
+    core/metric.py). On failure MeshingError is raised and the document is left as it was.
     """
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     shape = _shape_of(part_obj)
-    volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None).run(
+    metric = _metric_for(algorithm, metric)
+    volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None, metric).run(
         progress, should_cancel)
     femmesh = _checked_femmesh(volume_mesh, group_plan(volume_mesh, analysis, part_obj), {}, parameters)
-    obj = _new_mesh_object(doc, part_obj, parameters)
+    obj = _new_mesh_object(doc, part_obj, parameters, algorithm, metric)
     try:
         _store_result(obj, femmesh, volume_mesh)
         if analysis is not None:
@@ -43,12 +45,13 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     return obj
 
 
-def make_mesh_object(doc, part_obj, max_size, element_order="2nd", **criteria):
+def make_mesh_object(doc, part_obj, max_size, element_order="2nd", algorithm="interleaved",
+                     metric=None, **criteria):
     """Create the mesh object with validated parameters, without meshing (remesh meshes it)."""
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     _shape_of(part_obj)
-    return _new_mesh_object(doc, part_obj, parameters)
+    return _new_mesh_object(doc, part_obj, parameters, algorithm, _metric_for(algorithm, metric))
 
 
 def add_to_analysis(analysis, mesh_obj):
@@ -78,10 +81,11 @@ class MeshRequest:
     shape: object  # a copy of the part's shape
     parameters: MeshParameters
     executable: str = None  # None: $FREECAD_MESHER_EXECUTABLE or the build tree
+    metric: object = None  # None: the interleaved mesher; else the anisotropic one's metric
 
     def run(self, progress=None, should_cancel=None):
         return mesh_shape(self.shape, self.parameters, progress=progress,
-                          should_cancel=should_cancel, executable=self.executable)
+                          should_cancel=should_cancel, executable=self.executable, metric=self.metric)
 
 
 def prepare_mesh(mesh_obj):
@@ -89,8 +93,11 @@ def prepare_mesh(mesh_obj):
     parameters = parameters_of(mesh_obj)
     if mesh_obj.Shape is None:
         raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
+    metric = None
+    if mesh_obj.Algorithm == "Anisotropic":
+        metric = _metric_for("anisotropic", metric_argument(mesh_obj))
     return MeshRequest(_shape_of(mesh_obj.Shape).copy(), parameters,
-                       preferences.executable_path() or None)
+                       preferences.executable_path() or None, metric)
 
 
 def parameters_of(mesh_obj):
@@ -133,8 +140,13 @@ def _checked_femmesh(volume_mesh, plan, named_groups, parameters):
     return femmesh
 
 
-def _new_mesh_object(doc, part_obj, parameters):
+def _new_mesh_object(doc, part_obj, parameters, algorithm, metric):
     obj = create_mesh_object(doc)
+    try:
+        store_algorithm(obj, algorithm, metric)
+    except MeshingError:
+        doc.removeObject(obj.Name)
+        raise
     obj.Shape = part_obj
     _store_parameters(obj, parameters)
     return obj
@@ -167,6 +179,19 @@ def _analysis_of(obj):
         if parent.isDerivedFrom("Fem::FemAnalysis"):
             return parent
     return None
+
+
+def _metric_for(algorithm, metric):
+    """The metric the anisotropic mesher gets (None for the interleaved one), checked early."""
+    if str(algorithm).lower() != "anisotropic":
+        if metric is not None:
+            raise InvalidParameterError("metric= applies to algorithm='anisotropic' only")
+        return None
+    if hasattr(metric, "isDerivedFrom") and metric.isDerivedFrom("Fem::FemResultObject"):
+        raise InvalidParameterError(
+            f"a metric derived from the result {metric.Label} is not available yet: derive one with "
+            f"freecad_mesher.app.adaptation.metric_from_result and pass it, or give a tensor or .sol file")
+    return metric
 
 
 def _shape_of(part_obj):

@@ -8,7 +8,9 @@ import tempfile
 from ..core.errors import (InvalidParameterError, MesherCrashedError, MeshingCancelledError,
                            MeshingError)
 from ..core.medit import read_mesh, write_mesh
-from ..core.native_runner import run_mesher
+from ..core.metric import metric_field_from
+from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
+from .anisotropic import anisotropic_call
 from .inventory import take_inventory
 from .self_check import check_volume_mesh, small_feature_hint
 from .shape_checks import check_shape
@@ -16,25 +18,41 @@ from .tessellation import tessellate
 from .volume_mesh import build_volume_mesh
 
 
-def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=None, work_dir=None):
+def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=None, work_dir=None,
+               metric=None):
     """Mesh `shape` with `parameters` (MeshParameters); returns a VolumeMesh or raises MeshingError.
 
-    work_dir keeps the exchange files (input.mesh, output.mesh, local_sizes.txt) for inspection;
-    by default they go to a temporary folder that is removed afterwards.
+    metric None meshes with the interleaved isotropic mesher (fcm-tet); a metric (any form
+    core.metric.metric_field_from accepts) with the anisotropic star-set mesher (fcm-aniso), whose
+    sizes come from the metric alone. work_dir keeps the exchange files (input.mesh, output.mesh,
+    local_sizes.txt or the metric's files) for inspection; by default they go to a temporary folder
+    that is removed afterwards.
     """
     report = progress or (lambda *args: None)
+    field = metric_field_from(metric) if metric is not None else None  # a bad metric fails first
+    if field is not None and parameters.local_sizes:
+        raise InvalidParameterError(
+            "local sizes (mesh regions) apply to the interleaved mesher; the anisotropic mesher "
+            "takes its sizes from the metric: put the local size into the metric field instead")
     report("inventory", 0, 1, "reading the B-rep")
     inventory = take_inventory(shape, parameters.fragment_overlaps)
     check_shape(inventory, parameters)
     parameters.check_size_for(sum(solid.Volume for solid in inventory.solids))
-    local_sizes = meshed_local_sizes(inventory, parameters.local_sizes)
+    if field is None:
+        local_sizes = meshed_local_sizes(inventory, parameters.local_sizes)
+
+        def native_call(folder):
+            return isotropic_call(folder, local_sizes, parameters, executable)
+    else:
+        def native_call(folder):
+            return anisotropic_call(folder, field, inventory, parameters)
     report("tessellation", 0, 1, "tessellating faces and edges")
     surface = tessellate(inventory, parameters.max_size)
     if work_dir is not None:
         os.makedirs(work_dir, exist_ok=True)
-        return _mesh_in(work_dir, inventory, surface, local_sizes, parameters, report, should_cancel, executable)
+        return _mesh_in(work_dir, inventory, surface, native_call, parameters, report, should_cancel)
     with tempfile.TemporaryDirectory(prefix="freecad_mesher_") as folder:
-        return _mesh_in(folder, inventory, surface, local_sizes, parameters, report, should_cancel, executable)
+        return _mesh_in(folder, inventory, surface, native_call, parameters, report, should_cancel)
 
 
 def meshed_local_sizes(inventory, local_sizes):
@@ -51,24 +69,31 @@ def meshed_local_sizes(inventory, local_sizes):
     return meshed
 
 
-def _mesh_in(folder, inventory, surface, local_sizes, parameters, report, should_cancel, executable):
+def isotropic_call(folder, local_sizes, parameters, executable):
+    """fcm-tet's options; writes the local sizes file into `folder` when there are regions."""
+    arguments = parameters.native_arguments()
+    if local_sizes:
+        sizes_path = os.path.join(folder, "local_sizes.txt")
+        with open(sizes_path, "w", encoding="ascii") as out:
+            out.writelines(f"{kind} {number} {size!r}\n" for kind, number, size in local_sizes)
+        arguments += ["--local-sizes", sizes_path]
+    return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
+
+
+def _mesh_in(folder, inventory, surface, native_call, parameters, report, should_cancel):
     input_path = os.path.join(folder, "input.mesh")
     output_path = os.path.join(folder, "output.mesh")
-    arguments = [input_path, output_path, *parameters.native_arguments()]
     try:
         write_mesh(input_path, surface.to_medit())
-        if local_sizes:
-            sizes_path = os.path.join(folder, "local_sizes.txt")
-            with open(sizes_path, "w", encoding="ascii") as out:
-                out.writelines(f"{kind} {number} {size!r}\n" for kind, number, size in local_sizes)
-            arguments += ["--local-sizes", sizes_path]
+        call = native_call(folder)
     except OSError as error:
         raise MeshingError(
             f"cannot write the mesher input in {folder}: {error}; free disk space there or "
             f"point TMPDIR elsewhere") from None
     stats = run_mesher(
-        arguments,
-        executable=executable,
+        [input_path, output_path, *call.arguments],
+        executable=call.executable,
+        program=call.program,
         progress=report,
         should_cancel=should_cancel,
         time_limit_s=parameters.time_limit_s,

@@ -11,6 +11,7 @@ import signal
 import subprocess
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import (
@@ -22,10 +23,26 @@ from .errors import (
     MeshingLimitError,
 )
 
-EXECUTABLE_NAME = "fcm-tet"
+TETRAHEDRAL_PROGRAM = "fcm-tet"  # the interleaved isotropic mesher
+ANISOTROPIC_PROGRAM = "fcm-aniso"  # the anisotropic star-set mesher
 EXCHANGE_VERSION = "exchange=2"
 EXECUTABLE_ENVIRONMENT_VARIABLE = "FREECAD_MESHER_EXECUTABLE"
 _REPOSITORY = Path(__file__).resolve().parents[2]
+# Per program: the environment variable naming its executable, and where the build puts it.
+_PROGRAMS = {
+    TETRAHEDRAL_PROGRAM: (EXECUTABLE_ENVIRONMENT_VARIABLE, _REPOSITORY / "native" / "build" / "fcm-tet"),
+    ANISOTROPIC_PROGRAM: ("FREECAD_MESHER_ANISO_EXECUTABLE",
+                          _REPOSITORY / "native" / "build" / "aniso" / "fcm-aniso"),
+}
+
+
+@dataclass
+class NativeCall:
+    """One native run: which program, its options after the two file names, and an explicit
+    executable path (None: the program's environment variable or the build tree)."""
+    program: str
+    arguments: list
+    executable: str = None
 _POLL_SECONDS = 0.05
 
 _EXIT_ERRORS = {
@@ -35,15 +52,17 @@ _EXIT_ERRORS = {
 }
 
 
-def find_executable(explicit_path=None):
-    """The mesher executable: an explicit path, $FREECAD_MESHER_EXECUTABLE, or the build tree."""
-    candidate = explicit_path or os.environ.get(EXECUTABLE_ENVIRONMENT_VARIABLE)
-    path = Path(candidate) if candidate else _REPOSITORY / "native" / "build" / EXECUTABLE_NAME
+def find_executable(explicit_path=None, program=TETRAHEDRAL_PROGRAM):
+    """The program's executable: an explicit path, its environment variable
+    ($FREECAD_MESHER_EXECUTABLE for fcm-tet), or the build tree."""
+    variable, built = _PROGRAMS[program]
+    candidate = explicit_path or os.environ.get(variable)
+    path = Path(candidate) if candidate else built
     if not path.is_file():
         raise MesherExecutableError(
             f"the mesher executable {path} does not exist; build it with "
             f"`cmake -S native -B native/build && cmake --build native/build` in {_REPOSITORY} "
-            f"or set {EXECUTABLE_ENVIRONMENT_VARIABLE}"
+            f"or set {variable}"
         )
     if not os.access(path, os.X_OK):
         raise MesherExecutableError(f"the mesher executable {path} is not executable (chmod +x it)")
@@ -53,22 +72,23 @@ def find_executable(explicit_path=None):
         ).stdout.strip()
     except (OSError, subprocess.TimeoutExpired) as error:
         raise MesherExecutableError(f"the mesher executable {path} does not run: {error}") from None
-    if not banner.startswith(EXECUTABLE_NAME) or EXCHANGE_VERSION not in banner.split():
+    if banner.split()[:1] != [program] or EXCHANGE_VERSION not in banner.split():
         raise MesherExecutableError(
             f"{path} is not a compatible mesher (its --version says {banner!r}, expected "
-            f"'{EXECUTABLE_NAME} <version> {EXCHANGE_VERSION}'); rebuild native/"
+            f"'{program} <version> {EXCHANGE_VERSION}'); rebuild native/"
         )
     return path
 
 
 def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
-               time_limit_s=None, memory_limit_mb=None):
-    """Run the mesher with `arguments`; return its STATS dict or raise a MeshingError.
+               time_limit_s=None, memory_limit_mb=None, program=TETRAHEDRAL_PROGRAM):
+    """Run `program` (fcm-tet or fcm-aniso) with `arguments`; return its STATS dict or raise a
+    MeshingError.
 
     progress(phase, done, total, text) is called for each progress line; should_cancel() is
     polled and, when true, the process is killed at once.
     """
-    path = find_executable(executable)
+    path = find_executable(executable, program)
     process = subprocess.Popen(
         [str(path), *map(str, arguments)],
         stdout=subprocess.PIPE,

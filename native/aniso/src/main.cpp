@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
     CommandLine cl = parse(argc, argv);
     if (cl.version) {
       // The "fcm-tet" family prefix and exchange version are what core/native_runner checks.
-      std::printf("fcm-tet-aniso %s exchange=1\n", FCM_ANISO_VERSION);
+      std::printf("fcm-aniso %s exchange=2\n", FCM_ANISO_VERSION);
       return kSuccess;
     }
     return run(cl);
