@@ -90,3 +90,10 @@ def test_a_local_size_on_a_missing_solid_is_named(doc):
     with pytest.raises(freecad_mesher.InvalidParameterError, match="local size kind must be one of"):
         freecad_mesher.make_mesh(doc, part, max_size=3.0, local_sizes=[("Body", 1, 1.0)])
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_fine_region_counts_in_the_tet_estimate(doc):
+    part = add_part(doc, stacked_boxes())
+    with pytest.raises(freecad_mesher.InvalidParameterError,
+                       match=r"max_size 3, Solid2 at 0.05 on a volume of 1000 would give about"):
+        freecad_mesher.make_mesh(doc, part, max_size=3.0, local_sizes=[("Solid", 2, 0.05)], max_tets=100000)

@@ -23,8 +23,8 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     report = progress or (lambda *args: None)
     report("inventory", 0, 1, "reading the B-rep")
     inventory = take_inventory(shape, parameters.fragment_overlaps)
-    parameters.check_size_for(sum(solid.Volume for solid in inventory.solids))
     local_sizes = meshed_local_sizes(inventory, parameters.local_sizes)
+    parameters.check_size_for(sum(solid.Volume for solid in inventory.solids), _finer_solids(inventory, local_sizes))
     report("tessellation", 0, 1, "tessellating faces and edges")
     surface = tessellate(inventory, parameters.max_size)
     if work_dir is not None:
@@ -46,6 +46,15 @@ def meshed_local_sizes(inventory, local_sizes):
                 f"local size for {kind}{index}: the part has {counts[kind]} {kind.lower()}(s)")
         meshed += [(kind, number, size) for number in inventory.meshed_numbers(kind, index)]
     return meshed
+
+
+def _finer_solids(inventory, local_sizes):
+    """(name, volume, size) of each meshed solid with a local size below max_size."""
+    sizes = {}
+    for kind, number, size in local_sizes:
+        if kind == "Solid":
+            sizes[number] = min(size, sizes.get(number, size))
+    return [(f"Solid{n}", inventory.solids[n - 1].Volume, size) for n, size in sorted(sizes.items())]
 
 
 def _mesh_in(folder, inventory, surface, local_sizes, parameters, report, should_cancel, executable):

@@ -90,16 +90,19 @@ class MeshParameters:
         """The smallest size asked for anywhere: max_size or a smaller local size."""
         return min([self.max_size] + [size for _, _, size in self.local_sizes])
 
-    def estimated_tets(self, volume):
-        regular_tet_volume = self.max_size ** 3 / (6.0 * math.sqrt(2.0))
+    def estimated_tets(self, volume, size=None):
+        regular_tet_volume = (size or self.max_size) ** 3 / (6.0 * math.sqrt(2.0))
         return _TETS_PER_REGULAR_TET * volume / regular_tet_volume
 
-    def check_size_for(self, volume):
-        """Refuse, before any work, a size that would ask for more tets than max_tets."""
-        estimate = self.estimated_tets(volume)
+    def check_size_for(self, volume, regions=()):
+        """Refuse, before any work, a size that would ask for more tets than max_tets.
+        regions: (name, volume, size) of parts of `volume` meshed finer (Solid local sizes)."""
+        coarse = volume - sum(part for _, part, _ in regions)
+        estimate = self.estimated_tets(coarse) + sum(self.estimated_tets(part, size) for _, part, size in regions)
         if estimate > self.max_tets:
+            finer = "".join(f", {name} at {size:g}" for name, _, size in regions)
             raise InvalidParameterError(
-                f"max_size {self.max_size:g} on a volume of {volume:g} would give about "
+                f"max_size {self.max_size:g}{finer} on a volume of {volume:g} would give about "
                 f"{estimate:.3g} tetrahedra, more than max_tets = {self.max_tets}; "
                 f"choose a larger max_size or raise max_tets"
             )
