@@ -1,11 +1,12 @@
 """FreeCAD's multi-material examples with our mesh in place of theirs, solved by CalculiX.
 
 References: FreeCAD's own Gmsh tool (FemMeshGmsh, 2nd order, PyPI gmsh 4.15.2) on the same
-documents, run by `bench/multi_solid_examples.py --gmsh 1.25` / `--gmsh 1` on this machine:
-- material_multiple_bendingbeam_fiveboxes: CharacteristicLengthMax 1.25, 43,047 nodes, max
-  displacement 1.03959 mm (Gmsh at 2: 1.03605; FreeCAD's shipped mesh: see the bench script);
-- thermomech_bimetall: CharacteristicLengthMax 1, 16,425 nodes, 5.70198 mm (its shipped mesh
-  gives 5.69657 with CalculiX 2.20; the example's docstring quotes 7.15 from another set-up).
+documents, the finest runs of `bench/multi_solid_examples.py` on this machine:
+- material_multiple_bendingbeam_fiveboxes: CharacteristicLengthMax 1, 76,592 nodes, max
+  displacement 1.04065 mm (Gmsh at 1.25: 1.03959, at 2: 1.03605);
+- thermomech_bimetall: CharacteristicLengthMax 0.7, 33,565 nodes, 5.70366 mm (Gmsh at 1: 5.70198;
+  its shipped mesh gives 5.69657 with CalculiX 2.20; the example's docstring quotes 7.15 from
+  another set-up).
 """
 import sys
 
@@ -20,7 +21,7 @@ from freecad_mesher.app.calculix import run_static_analysis
 
 sys.path.append(f"{FREECAD_SHARE}/Mod/Part")  # BOPTools, which the examples import
 
-GMSH_REFERENCE_MM = {"material_multiple_bendingbeam_fiveboxes": 1.03959, "thermomech_bimetall": 5.70198}
+GMSH_REFERENCE_MM = {"material_multiple_bendingbeam_fiveboxes": 1.04065, "thermomech_bimetall": 5.70366}
 OUR_SIZE = {"material_multiple_bendingbeam_fiveboxes": 4.0, "thermomech_bimetall": 3.0}
 
 
