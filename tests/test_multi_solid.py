@@ -109,26 +109,27 @@ def test_freecads_ccx_writer_takes_the_material_groups(cylinder_through_plate):
 
 
 def test_interfaces_are_conforming_without_duplicate_nodes(cylinder_through_plate):
-    _, fragments, mesh, _, _ = cylinder_through_plate
+    doc, fragments, mesh, _, _ = cylinder_through_plate
     femmesh, solids = mesh.FemMesh, fragments.Shape.Solids
-    coordinates = np.array([tuple(femmesh.Nodes[n]) for n in femmesh.Nodes])
+    coordinates = np.array([tuple(point) for point in femmesh.Nodes.values()])
     assert len(np.unique(np.round(coordinates, 9), axis=0)) == len(coordinates)
     interfaces = json.loads(mesh.MeshStatistics)["native"]["interface_faces"]
     assert len(interfaces) == 3  # the two discs and the cylinder wall inside the plate
-    # The solid of each element, from the CAD (the centroid of its corners).
+    # The same part meshed without an analysis has a Solid<k> group per solid (tet4: the same
+    # corner mesh, the mesher is deterministic); each interface node is in tets of both solids.
+    plain = freecad_mesher.make_mesh(doc, fragments, max_size=1.5, element_order="1st").FemMesh
     solids_of_node = {}
-    for volume in femmesh.Volumes:
-        corners = femmesh.getElementNodes(volume)[:4]
-        centroid = sum((femmesh.Nodes[n] for n in corners), FreeCAD.Vector()) * 0.25
-        solid = next(k for k, s in enumerate(solids) if s.isInside(centroid, 1e-9, True))
-        for node in corners:
-            solids_of_node.setdefault(node, set()).add(solid)
+    for group, volumes in volume_groups(plain).items():
+        for volume in volumes:
+            for node in plain.getElementNodes(volume):
+                solids_of_node.setdefault(node, set()).add(int(group[len("Solid"):]))
     for name in interfaces:
         face = fragments.Shape.Faces[int(name[4:]) - 1]
-        sides = {k for k, s in enumerate(solids) if any(face.isSame(f) for f in s.Faces)}
-        corner_nodes = {n for n in node_group(femmesh, name) if n in solids_of_node}
+        sides = {k for k, s in enumerate(solids, start=1) if any(face.isSame(f) for f in s.Faces)}
+        nodes = node_group(plain, name)
+        assert len(sides) == 2 and nodes, name
         # One node, the elements of both solids around it: nothing is doubled on the interface.
-        assert corner_nodes and all(solids_of_node[n] >= sides for n in corner_nodes), name
+        assert all(solids_of_node[n] >= sides for n in nodes), name
 
 
 def test_calculix_solves_the_two_material_part(cylinder_through_plate):

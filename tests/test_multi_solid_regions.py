@@ -28,9 +28,9 @@ def group_elements(femmesh, name, kind):
 
 
 def edge_lengths(femmesh, volumes):
-    lengths = []
+    lengths, nodes = [], femmesh.Nodes  # the property builds a dict on every access
     for volume in volumes:
-        corners = [femmesh.Nodes[n] for n in femmesh.getElementNodes(volume)[:4]]
+        corners = [nodes[n] for n in femmesh.getElementNodes(volume)[:4]]
         lengths += [(corners[a] - corners[b]).Length for a in range(4) for b in range(a + 1, 4)]
     return np.array(lengths)
 
@@ -73,9 +73,9 @@ def test_make_mesh_local_size_on_a_face(doc):
                                     local_sizes=[("Face", 6, "1 mm")])
     femmesh = mesh.FemMesh
     top = group_elements(femmesh, "Face6", "Face")
-    lengths = []
+    lengths, nodes = [], femmesh.Nodes
     for face in top:
-        corners = [femmesh.Nodes[n] for n in femmesh.getElementNodes(face)[:3]]
+        corners = [nodes[n] for n in femmesh.getElementNodes(face)[:3]]
         lengths += [(corners[a] - corners[b]).Length for a, b in ((0, 1), (1, 2), (2, 0))]
     bottom = group_elements(femmesh, "Face5", "Face")
     assert max(lengths) <= 1.0 + 1e-9
