@@ -21,6 +21,7 @@ add_library(fcm_mesher STATIC
   src/initialization.cpp
   src/criteria.cpp
   src/steiner_points.cpp
+  src/independent_set.cpp
   src/refinement.cpp
   src/volume_extraction.cpp
   src/quality.cpp
