@@ -57,3 +57,11 @@ function(fcm_twice name input)
 endfunction()
 fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
 fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
+
+# Algorithm 2 (independent sets of conflict regions) on the bracket, through the library.
+add_executable(fcm_independent_set_test independent_set_test.cpp)
+target_include_directories(fcm_independent_set_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+target_compile_definitions(fcm_independent_set_test PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
+target_link_libraries(fcm_independent_set_test PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
+add_test(NAME independent_set COMMAND fcm_independent_set_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
+set_tests_properties(independent_set PROPERTIES TIMEOUT 120)
