@@ -65,13 +65,14 @@ NodtReport nodt_pass(RestrictedDelaunay& rd, VertexRelocation& relocation, const
     Point optimal;
     if (!nodt_position(tr, v, optimal)) continue;
     Point origin = position(v);
-    // Converged: a step below 5 % of the shortest incident edge is not worth a relocation.
+    // Converged: a step below 10 % of the shortest incident edge is not worth a relocation
+    // (5 % cost a quarter more time on the bracket for the same quality).
     thread_local std::vector<VertexHandle> neighbours;
     neighbours.clear();
     tr.finite_adjacent_vertices(v, std::back_inserter(neighbours));
     double shortest2 = HUGE_VAL;
     for (VertexHandle u : neighbours) shortest2 = std::min(shortest2, CGAL::squared_distance(origin, position(u)));
-    if (CGAL::squared_distance(origin, optimal) < 0.0025 * shortest2) {
+    if (CGAL::squared_distance(origin, optimal) < 0.01 * shortest2) {
       v->info().locked = true;  // until a neighbouring change unlocks it
       ++report.locked;
       continue;
@@ -88,7 +89,13 @@ NodtReport nodt_pass(RestrictedDelaunay& rd, VertexRelocation& relocation, const
         break;
       }
     }
-    done ? ++report.moved : ++report.rejected;
+    if (done) {
+      ++report.moved;
+    } else {
+      // Rejected for this star: trying again is pointless until a neighbouring change unlocks it.
+      if (v != VertexHandle()) v->info().locked = true;
+      ++report.rejected;
+    }
   }
   return report;
 }

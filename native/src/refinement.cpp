@@ -5,10 +5,22 @@
 #include "initialization.h"
 
 namespace fcm {
+namespace {
+// The multiple-choice draws are seeded by a constant: the output depends on --seed only through
+// the sliver perturbation, as before.
+constexpr std::uint32_t kMultipleChoiceSeed = 20;
+constexpr long kMaxCreaseRepairs = 200;
+}  // namespace
 
 Refinement::Refinement(RestrictedDelaunay& rd, CreaseProtection& protection, const Criteria& criteria,
                        long max_vertices, const ProgressCallback& progress)
-    : rd_(rd), protection_(protection), criteria_(criteria), max_vertices_(max_vertices), progress_(progress) {}
+    : rd_(rd),
+      protection_(protection),
+      criteria_(criteria),
+      max_vertices_(max_vertices),
+      progress_(progress),
+      independent_set_(rd),
+      multiple_choice_(kMultipleChoiceSeed) {}
 
 void Refinement::consider_facet(CellHandle c, int i) {
   if (!c->info().facets[i].restricted()) return;
@@ -134,20 +146,75 @@ bool Refinement::repair_crease_edges() {
   return false;
 }
 
+void Refinement::repair_all_crease_edges() {
+  while (crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) {
+  }
+}
+
 void Refinement::reset_queues() {
   facet_queue_ = {};
   cell_queue_ = {};
   enqueue_all();
 }
 
+void Refinement::report_progress() {
+  if (insertions_ - reported_insertions_ < 2000) return;
+  reported_insertions_ = insertions_;
+  long done = static_cast<long>(rd_.number_of_vertices());
+  progress_("refine", done, progress_total(done),
+            std::to_string(facet_queue_.size()) + " facets and " + std::to_string(cell_queue_.size()) + " cells queued");
+}
+
+void Refinement::select(const SteinerPoint& steiner) {
+  switch (steiner.action) {
+    case SteinerAction::insert:
+      if (independent_set_.try_add(steiner.point)) selected_.push_back(steiner);
+      break;
+    case SteinerAction::refine_protection:
+      // Rare, and it removes vertices, which the conflict regions do not describe: done at once.
+      if (!reprotect(protection_.refine_around(steiner.ball))) ++skipped_protection_guard_;
+      break;
+    case SteinerAction::skip:
+      ++skipped_guard_;
+      break;
+  }
+}
+
+long Refinement::insert_independent_set() {
+  long start = insertions_ + protection_refinements_;
+  reset_queues();
+  independent_set_.clear();
+  selected_.clear();
+  // Facets in order, worst first (creases are protected by balls, so there are no crease edges).
+  while (!facet_queue_.empty()) {
+    Task task = facet_queue_.top();
+    facet_queue_.pop();
+    if (task.cell->info().id != task.cell_id || independent_set_.covers(task.cell)) continue;
+    select(facet_steiner_point(rd_, criteria_, task.cell, task.facet));
+  }
+  // Cells by multiple choice among those no region covers yet.
+  std::vector<BadCell> pool;
+  pool.reserve(cell_queue_.size());
+  for (; !cell_queue_.empty(); cell_queue_.pop()) {
+    const Task& task = cell_queue_.top();
+    pool.push_back({task.cell, task.cell_id, task.priority});
+  }
+  multiple_choice_.reset(std::move(pool));
+  auto usable = [&](const BadCell& b) { return b.cell->info().id == b.id && !independent_set_.covers(b.cell); };
+  for (BadCell worst; multiple_choice_.next(usable, worst);) select(cell_steiner_point(rd_, criteria_, worst.cell));
+  for (const SteinerPoint& steiner : selected_) {
+    if (static_cast<long>(rd_.number_of_vertices()) >= max_vertices_) break;
+    insert(steiner);
+    report_progress();
+  }
+  return insertions_ + protection_refinements_ - start;
+}
+
 MeshStatus Refinement::run(long batch, long& inserted) {
-  constexpr int kMaxCreaseRepairs = 200;
   long start = insertions_ + protection_refinements_;
   inserted = 0;
-  while (crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) {
-  }
+  repair_all_crease_edges();
   reset_queues();
-  long reported = 0;
   while (true) {
     inserted = insertions_ + protection_refinements_ - start;
     if (batch > 0 && inserted >= batch) return MeshStatus::success;
@@ -163,14 +230,22 @@ MeshStatus Refinement::run(long batch, long& inserted) {
     queue->pop();
     if (task.cell->info().id != task.cell_id) continue;  // destroyed since it was queued
     process(task);
-    if (insertions_ - reported >= 2000) {
-      reported = insertions_;
-      long done = static_cast<long>(rd_.number_of_vertices());
-      progress_("refine", done, progress_total(done),
-                std::to_string(facet_queue_.size()) + " facets and " + std::to_string(cell_queue_.size()) +
-                    " cells queued");
-    }
+    report_progress();
   }
+}
+
+MeshStatus Refinement::run_independent_set(long& inserted) {
+  long start = insertions_ + protection_refinements_;
+  repair_all_crease_edges();
+  if (static_cast<long>(rd_.number_of_vertices()) >= max_vertices_) {
+    inserted = 0;
+    return MeshStatus::limit_reached;
+  }
+  ++independent_sets_;
+  while (insert_independent_set() == 0 && crease_repairs_ < kMaxCreaseRepairs && repair_crease_edges()) {
+  }
+  inserted = insertions_ + protection_refinements_ - start;
+  return static_cast<long>(rd_.number_of_vertices()) >= max_vertices_ ? MeshStatus::limit_reached : MeshStatus::success;
 }
 
 long Refinement::progress_total(long done) const {
@@ -187,6 +262,7 @@ void Refinement::add_statistics(Statistics& statistics) const {
         ++facets_left;
   }
   statistics.set("steiner_insertions", insertions_);
+  statistics.set("independent_sets", independent_sets_);
   statistics.set("protection_refinements", protection_refinements_);
   statistics.set("crease_edge_repairs", crease_repairs_);
   statistics.set("skipped_min_size_guard", skipped_guard_);

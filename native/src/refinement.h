@@ -8,6 +8,7 @@
 
 #include "criteria.h"
 #include "fcm/mesher.h"
+#include "independent_set.h"
 #include "protecting_balls.h"
 #include "restricted_delaunay.h"
 #include "steiner_points.h"
@@ -20,8 +21,13 @@ class Refinement {
              const ProgressCallback& progress);
 
   // Refines until no element is bad, or until `batch` Steiner points were inserted (0 = no
-  // limit). `inserted` receives the number of points inserted by this call.
+  // limit), one at a time from the priority queues (worst first). `inserted` receives the number
+  // of points inserted by this call.
   MeshStatus run(long batch, long& inserted);
+  // One batch of Algorithm 2 (paper 2.4.3): the independent set of conflict regions, built from
+  // the bad facets (worst first), then from the bad cells (multiple choice), inserted at once.
+  // inserted == 0 means nothing is left to refine. The paper optimises after each such batch.
+  MeshStatus run_independent_set(long& inserted);
   // Forget the queues and assess every element again (after vertices moved).
   void reset_queues();
   void add_statistics(Statistics& statistics) const;
@@ -47,6 +53,11 @@ class Refinement {
   void consider_facet(CellHandle c, int i);
   void consider_cell(CellHandle c);
   void process(const Task& task);
+  long insert_independent_set();  // returns how many points (or protection changes) it made
+  void repair_all_crease_edges();
+  // Adds a Steiner point to the independent set (or refines the protection at once).
+  void select(const SteinerPoint& steiner);
+  void report_progress();
   bool insert(const SteinerPoint& steiner);  // false if the point was hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
@@ -62,12 +73,17 @@ class Refinement {
   const ProgressCallback& progress_;
   std::priority_queue<Task> facet_queue_, cell_queue_;
   std::vector<CellHandle> fresh_;
+  IndependentSet independent_set_;
+  MultipleChoice multiple_choice_;
+  std::vector<SteinerPoint> selected_;
+  long reported_insertions_ = 0;
 
   long insertions_ = 0;
   long protection_refinements_ = 0;
   long skipped_guard_ = 0;
   long skipped_protection_guard_ = 0;
   long crease_repairs_ = 0;
+  long independent_sets_ = 0;
 };
 
 }  // namespace fcm

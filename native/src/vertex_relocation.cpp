@@ -93,6 +93,19 @@ bool VertexRelocation::acceptable(VertexHandle v, VertexDimension dimension, Mov
          (after.slivers == before.slivers && after.slivers > 0 && after.min_dihedral > before.min_dihedral);
 }
 
+// An undone move leaves the mesh as it was, so it must not unlock the neighbours of v it touched
+// (RestrictedDelaunay unlocks every vertex of every cell it rebuilds). v itself is the caller's.
+void VertexRelocation::remember_locks(VertexHandle v) {
+  locks_.clear();
+  for (CellHandle c : star_)
+    for (int k = 0; k < 4; ++k)
+      if (c->vertex(k) != v) locks_.emplace_back(c->vertex(k), c->vertex(k)->info().locked);
+}
+
+void VertexRelocation::restore_locks() {
+  for (auto [u, locked] : locks_) u->info().locked = locked;
+}
+
 std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point& target, MoveRule rule) {
   const Point origin = position(v);
   const VertexInfo info = v->info();
@@ -101,6 +114,7 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
   star_.clear();
   rd_.triangulation().incident_cells(v, std::back_inserter(star_));
   for (CellHandle c : star_) add_old_cell(c, before);
+  remember_locks(v);
 
   changed_.clear();
   fresh_.clear();
@@ -113,7 +127,10 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
     }
     ++rejected_;
     fresh_.clear();
-    if (rd_.move_in_place(v, origin, fresh_)) return {v, false};
+    if (rd_.move_in_place(v, origin, fresh_)) {
+      restore_locks();
+      return {v, false};
+    }
     // Cannot happen in exact arithmetic (the original star was regular); fall through to the
     // general path from the moved position.
     changed_.clear();
@@ -141,6 +158,7 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
   fresh_.clear();
   if (moved != VertexHandle()) rd_.remove(moved, fresh_);
   VertexHandle back = rd_.insert(WeightedPoint(origin, 0), info, fresh_);
+  restore_locks();
   return {back, false};
 }
 

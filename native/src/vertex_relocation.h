@@ -53,12 +53,15 @@ class VertexRelocation {
   bool acceptable(VertexHandle v, VertexDimension dimension, MoveRule rule, const RegionQuality& before);
 
   int count_bad(CellHandle c) const;
+  void remember_locks(VertexHandle v);
+  void restore_locks();
 
   RestrictedDelaunay& rd_;
   Criteria criteria_;
   double sliver_bound_;
   std::vector<CellHandle> star_, conflicts_, fresh_;
   std::vector<std::pair<CellHandle, std::uint64_t>> changed_;
+  std::vector<std::pair<VertexHandle, bool>> locks_;  // of the star's vertices before a move
   long accepted_ = 0, rejected_ = 0;
 };
 
