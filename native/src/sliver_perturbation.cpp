@@ -9,6 +9,9 @@
 namespace fcm {
 namespace {
 
+constexpr double kRaisedTarget = 20;
+constexpr int kRaisedTriesDivisor = 5;
+
 // Uniform in [0, 1) from the raw 32-bit output, identical on every platform.
 double uniform(std::mt19937& rng) { return rng() / 4294967296.0; }
 
@@ -45,11 +48,11 @@ long count_slivers(const RegularTriangulation& tr, double bound) {
   return n;
 }
 
-PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& relocation, std::uint32_t seed,
-                                   int max_tries_per_vertex, int rounds) {
-  const RegularTriangulation& tr = rd.triangulation();
-  std::mt19937 rng(seed);
-  PerturbationReport report;
+namespace {
+
+// Rounds of perturbation of the movable vertices of the cells under the relocation's bound.
+void perturb_rounds(const RegularTriangulation& tr, VertexRelocation& relocation, std::mt19937& rng,
+                    int max_tries_per_vertex, int rounds, PerturbationReport& report) {
   for (int round = 0; round < rounds; ++round) {
     ++report.rounds;
     // Movable vertices of the slivers, in insertion order.
@@ -82,6 +85,25 @@ PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& rel
     }
     if (report.moves == moves_before) break;
   }
+}
+
+}  // namespace
+
+PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& relocation, std::uint32_t seed,
+                                   int max_tries_per_vertex, int rounds) {
+  const RegularTriangulation& tr = rd.triangulation();
+  std::mt19937 rng(seed);
+  PerturbationReport report;
+  // First aim above the bound (the target is 20 degrees), with fewer tries since most
+  // of these cells are already acceptable; then the bound itself, which also repairs any cell
+  // the first phase pushed under it.
+  const double bound = relocation.sliver_bound();
+  if (kRaisedTarget > bound) {
+    relocation.set_sliver_bound(kRaisedTarget);
+    perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), rounds, report);
+    relocation.set_sliver_bound(bound);
+  }
+  perturb_rounds(tr, relocation, rng, max_tries_per_vertex, rounds, report);
   return report;
 }
 

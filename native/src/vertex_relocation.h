@@ -46,6 +46,7 @@ class VertexRelocation {
   long accepted() const { return accepted_; }
   long rejected() const { return rejected_; }
   double sliver_bound() const { return sliver_bound_; }
+  void set_sliver_bound(double degrees) { sliver_bound_ = degrees; }
 
  private:
   void add_old_cell(CellHandle c, RegionQuality& q);
