@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "tet_quality.h"
@@ -9,8 +10,13 @@
 namespace fcm {
 namespace {
 
+// The raised target and its budget: a fifth of the tries per vertex, and at most one try per
+// two vertices of the triangulation in all. Unbounded, the 30-degree wedge at 157k tets spent
+// 89k tries (most of its run) on cells it cannot lift; the bracket at max-size 3 needs ~2.4k
+// tries (8.3k vertices) to lift all of its cells to 20 degrees.
 constexpr double kRaisedTarget = 20;
 constexpr int kRaisedTriesDivisor = 5;
+constexpr long kVerticesPerRaisedTry = 2;
 
 // Uniform in [0, 1) from the raw 32-bit output, identical on every platform.
 double uniform(std::mt19937& rng) { return rng() / 4294967296.0; }
@@ -50,10 +56,12 @@ long count_slivers(const RegularTriangulation& tr, double bound) {
 
 namespace {
 
-// Rounds of perturbation of the movable vertices of the cells under the relocation's bound.
+// Rounds of perturbation of the movable vertices of the cells under the relocation's bound,
+// until `max_tries` tries in all.
 void perturb_rounds(const RegularTriangulation& tr, VertexRelocation& relocation, std::mt19937& rng,
-                    int max_tries_per_vertex, int rounds, PerturbationReport& report) {
-  for (int round = 0; round < rounds; ++round) {
+                    int max_tries_per_vertex, int rounds, long max_tries, PerturbationReport& report) {
+  const long tries_before = report.tries;
+  for (int round = 0; round < rounds && report.tries - tries_before < max_tries; ++round) {
     ++report.rounds;
     // Movable vertices of the slivers, in insertion order.
     std::vector<std::pair<std::uint64_t, VertexHandle>> targets;
@@ -68,6 +76,7 @@ void perturb_rounds(const RegularTriangulation& tr, VertexRelocation& relocation
     if (targets.empty()) break;
     long moves_before = report.moves;
     for (auto [id, v] : targets) {
+      if (report.tries - tries_before >= max_tries) break;
       if (v->info().id != id) continue;  // moved since (its handle now names another vertex)
       ++report.vertices;
       for (int t = 0; t < max_tries_per_vertex; ++t) {
@@ -94,16 +103,17 @@ PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& rel
   const RegularTriangulation& tr = rd.triangulation();
   std::mt19937 rng(seed);
   PerturbationReport report;
-  // First aim above the bound (the target is 20 degrees), with fewer tries since most
-  // of these cells are already acceptable; then the bound itself, which also repairs any cell
+  // First aim above the bound (the target is 20 degrees) on a small budget, since most
+  // of these cells are acceptable already; then the bound itself, which also repairs any cell
   // the first phase pushed under it.
   const double bound = relocation.sliver_bound();
   if (kRaisedTarget > bound) {
     relocation.set_sliver_bound(kRaisedTarget);
-    perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), rounds, report);
+    long budget = static_cast<long>(tr.number_of_vertices()) / kVerticesPerRaisedTry;
+    perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), rounds, budget, report);
     relocation.set_sliver_bound(bound);
   }
-  perturb_rounds(tr, relocation, rng, max_tries_per_vertex, rounds, report);
+  perturb_rounds(tr, relocation, rng, max_tries_per_vertex, rounds, std::numeric_limits<long>::max(), report);
   return report;
 }
 
