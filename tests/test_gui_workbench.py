@@ -1,7 +1,8 @@
 """The workbench in the real FreeCAD GUI (`freecad` on an Xvfb display), driven by tests/gui/drive_mesh_panel.py:
 command, task panel (size typed, Apply, wait, OK), Stop and Cancel during a long mesh, a failing
-run, mesh region and mesh group (FreeCAD FEM's objects and panels) and the re-mesh with them, the
-anisotropic command and the panel's anisotropic mode, the quality report and its highlight,
+run, mesh region and mesh group (FreeCAD FEM's objects and panels) and the re-mesh with them, an
+anisotropic mesh through the command and Apply (and a CalculiX-result metric refused), the panel's
+anisotropic mode, the quality report and its highlight,
 preferences, the FEM workbench toolbar, save and reopen, Clear mesh.
 
 One FreeCAD session runs once for the module (about 25 s); each test reads its part of the
@@ -171,17 +172,22 @@ def test_a_region_refines_the_mesh_near_its_face(gui_run):
     assert region["group_in_femmesh"], region
 
 
-def test_anisotropic_command_says_what_it_can_do(gui_run):
-    if gui_run["anisotropic_available"]:
-        assert_checks(gui_run, "anisotropic: the panel opens in its anisotropic mode")
-    else:
-        assert_checks(gui_run, "anisotropic: the command says the mesher is not in this build",
-                      "anisotropic: the command made nothing",
-                      "anisotropic: Apply says the mesher is not in this build and meshes nothing",
-                      "anisotropic: OK does not keep a mesher this build lacks")
-    assert_checks(gui_run, "anisotropic: metric inputs hidden for the interleaved mesher",
+def test_anisotropic_command_and_apply_mesh_along_the_metric(gui_run):
+    assert_checks(gui_run, "anisotropic: the panel opens in its anisotropic mode", "anisotropic: Apply meshed",
+                  "anisotropic: Algorithm and metric sizes kept",
+                  "anisotropic: the FemMesh has tetrahedra, not the interleaved counts",
+                  "anisotropic: no inconsistent stars left",
+                  "anisotropic: panel summary shows the measures in the metric",
+                  "anisotropic: quality report shows the measures in the metric",
+                  "anisotropic: the block mesh is the analysis's mesh again",
+                  "anisotropic: metric inputs hidden for the interleaved mesher",
                   "anisotropic: metric inputs shown, sizes along X, Y, Z",
                   "anisotropic: Cancel leaves the mesh object as it was")
+
+
+def test_a_metric_from_a_calculix_result_is_refused_and_the_mesh_kept(gui_run):
+    assert_checks(gui_run, "anisotropic: a CalculiX-result metric is refused in the log with the API's message",
+                  "anisotropic: the refusal keeps the mesh and the metric")
 
 
 def test_quality_report_and_worst_elements_in_the_3d_view(gui_run):
@@ -225,8 +231,7 @@ def test_screenshots_were_taken(gui_run):
     assert names == sorted(["mesh_panel_window.png", "mesh_panel.png", "mesh_3d_view.png",
                             "mesh_panel_stopped.png", "quality_report.png",
                             "quality_highlight_3d_view.png", "preferences_page.png",
-                            "mesh_region_panel.png", "mesh_panel_anisotropic.png"]
-                           + ([] if gui_run["anisotropic_available"] else ["anisotropic_unavailable.png"]))
+                            "mesh_region_panel.png", "mesh_panel_anisotropic.png"])
     for path in gui_run["screenshots"]:
         assert os.path.getsize(path) > 5000, path
 

@@ -2,10 +2,9 @@
 shows how to script what the user just did (FreeCAD FEM's own pattern)."""
 import FreeCAD
 import FreeCADGui
-from PySide import QtGui
 
 from ..app import mesh_object, preferences
-from . import anisotropic, view_provider
+from . import view_provider
 from .region_commands import MeshGroupCommand, MeshRegionCommand
 from .resources import icon
 from .selection import active_analysis, single_selection
@@ -50,11 +49,6 @@ class MeshAnisotropicCommand(MeshInterleavedCommand):
         }
 
     def Activated(self):
-        if not anisotropic.anisotropic_mesher_available():
-            FreeCAD.Console.PrintError(f"Mesh anisotropically: {anisotropic.UNAVAILABLE_MESSAGE}\n")
-            QtGui.QMessageBox.warning(FreeCADGui.getMainWindow(), "Mesh anisotropically",
-                                      anisotropic.UNAVAILABLE_MESSAGE)
-            return
         selected = single_selection()
         if mesh_object.is_interleaved_mesh(selected):  # its panel, switched over (kept on Apply only)
             FreeCADGui.doCommand(f"Gui.ActiveDocument.setEdit({selected.Name!r})")

@@ -7,8 +7,8 @@ Cancel while meshing) kills the mesher at once and leaves the previous mesh and 
 were. The object re-meshes on Apply only, never on recompute or OK, like FreeCAD's own meshes.
 
 The same panel serves the anisotropic mesher: its "Mesher" choice shows the metric group (constant
-sizes, a MEDIT .sol file or a CalculiX result); while this build lacks the anisotropic mesher,
-Apply says so and meshes nothing.
+sizes, a MEDIT .sol file or a CalculiX result), which Apply writes into the object before
+`remesh` reads it; a metric the API refuses is logged and the previous mesh kept.
 """
 import json
 
@@ -20,7 +20,7 @@ from ..app import api, mesh_object, preferences
 from ..core.errors import InvalidParameterError, MeshingCancelledError, MeshingError
 from ..core.parameters import MeshParameters
 from ..core.quality import QualityReport
-from . import anisotropic, mesh_quality
+from . import mesh_quality
 from .histogram import histogram_pixmap
 from .meshing_job import MeshingJob
 from .resources import icon, load_form
@@ -95,8 +95,6 @@ class MeshTaskPanel:
     def accept(self):
         if self.running:
             self.log("Still meshing: press Stop, or wait until it is done.", _ERROR_COLOR)
-            return False
-        if self.refused_unavailable_mesher():  # kept, a script's remesh would mesh isotropically
             return False
         try:
             changed = self.changed_values()
@@ -199,14 +197,6 @@ class MeshTaskPanel:
             if obj.isDerivedFrom("Fem::FemResultObject"):
                 combo.addItem(obj.Label, obj.Name)
 
-    def refused_unavailable_mesher(self):
-        """True (and said in the panel) when the anisotropic mesher is chosen but not in this build."""
-        if self.form.algorithm.currentText() != "Anisotropic" or anisotropic.anisotropic_mesher_available():
-            return False
-        self.set_status("Not meshed: no anisotropic mesher in this build.")
-        self.log(anisotropic.UNAVAILABLE_MESSAGE, _ERROR_COLOR)
-        return True
-
     def choose_algorithm(self, name):
         self.form.algorithm.setCurrentIndex(self.form.algorithm.findText(name))
 
@@ -261,8 +251,6 @@ class MeshTaskPanel:
             return
         self.form.log.clear()
         self._last_logged = {}
-        if self.refused_unavailable_mesher():
-            return
         try:
             changed = self.changed_values()
         except InvalidParameterError as error:
@@ -277,7 +265,12 @@ class MeshTaskPanel:
         self.log(f"Meshing {self.obj.Shape.Label if self.obj.Shape else '?'} "
                  f"({', '.join(changed) or 'parameters unchanged'})"
                  + (f" with {executable}" if executable else ""))
-        self.job = MeshingJob(self.obj).start()
+        try:
+            job = MeshingJob(self.obj)  # reads the properties: the API may refuse them (a metric)
+        except MeshingError as error:
+            self.keep_previous_mesh(error, 0.0)
+            return
+        self.job = job.start()
         self.set_busy(True)
         self.timer.start()
 
@@ -321,7 +314,11 @@ class MeshTaskPanel:
                 self.log(f"Done: {job.result.quality.summary()}", seconds=elapsed)
                 self.show_result()
                 return
-        document.abortTransaction()
+        self.keep_previous_mesh(error, elapsed)
+
+    def keep_previous_mesh(self, error, elapsed):
+        """Undo what Apply wrote (the transaction, the properties) and say why nothing was meshed."""
+        self.obj.Document.abortTransaction()
         if self._saved_properties is not None:
             self.restore_properties(self._saved_properties)
         self.form.progress.setRange(0, 1)

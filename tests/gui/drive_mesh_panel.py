@@ -6,7 +6,6 @@ Environment: FCM_GUI_RESULT (JSON result file), FCM_GUI_SCREENSHOTS (folder), FC
 seconds, for the cancel checks). The process exits 0 when every check passed.
 """
 import importlib.util
-import inspect
 import json
 import os
 import sys
@@ -117,7 +116,7 @@ def main(driver):
 
     check_stop_and_cancel(driver, window, document, mesh, counts)
     counts = check_region_and_group(driver, window, document, box, mesh, counts)
-    check_anisotropic(driver, window, document, box, mesh, counts)
+    check_anisotropic(driver, window, document, analysis, mesh, counts)
     check_quality_report(driver, window, document, mesh)
     check_preferences(driver, window, document, box)
     check_fem_workbench(driver, window)
@@ -259,39 +258,87 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
     return {"nodes": femmesh.NodeCount, "volumes": femmesh.VolumeCount, "faces": femmesh.FaceCount}
 
 
-def check_anisotropic(driver, window, document, box, mesh, counts):
-    driver.step("Mesh anisotropically")
-    available = "algorithm" in inspect.signature(freecad_mesher.make_mesh_object).parameters
-    driver.result["anisotropic_available"] = available
+def check_anisotropic(driver, window, document, analysis, mesh, counts):
+    """The command and a real anisotropic mesh on a small slab of its own (the block with its bore
+    meshes anisotropically for minutes), a CalculiX-result metric refused with the API's message,
+    then the block mesh's panel switched to the anisotropic mode and cancelled. The slab, its
+    mesh and the result go again and the block mesh is the analysis's mesh once more."""
+    import ObjectsFem
+    import Part
+
+    driver.step("Mesh anisotropically: a slab, sizes 2, 2, 0.5 mm, Apply")
+    slab = document.addObject("Part::Feature", "Slab")
+    slab.Shape = Part.makeBox(10, 10, 4, FreeCAD.Vector(0, 15, 0))
+    result = ObjectsFem.makeResultMechanical(document, "CcxResult")  # listed by the panel it opens
+    document.recompute()
     FreeCADGui.Selection.clearSelection()
-    FreeCADGui.Selection.addSelection(document.Name, box.Name)
-    before = {o.Name for o in document.Objects}
-    message = {}
-
-    def read_message_box():
-        box_widget = QtGui.QApplication.activeModalWidget()
-        if isinstance(box_widget, QtGui.QMessageBox):
-            message["text"] = box_widget.text()
-            driver.grab(box_widget, "anisotropic_unavailable.png")
-            box_widget.accept()
-
-    if not available:
-        QtCore.QTimer.singleShot(800, read_message_box)
+    FreeCADGui.Selection.addSelection(document.Name, slab.Name)
     toolbar_action(window, "FEM Mesher", "Mesh anisotropically").trigger()
-    if available:
-        panel = wait_for_panel(driver, window)
-        driver.check("anisotropic: the panel opens in its anisotropic mode",
-                     panel.findChild(QtGui.QGroupBox, "metric_group").isVisible()
-                     and document.ActiveObject.Algorithm == "Anisotropic")
-        task_button(window, Buttons.Cancel).click()
-        driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
-    else:
-        driver.check("anisotropic: the command says the mesher is not in this build",
-                     "not available in this build" in message.get("text", ""), message)
-        driver.check("anisotropic: the command made nothing",
-                     {o.Name for o in document.Objects} == before)
+    panel = wait_for_panel(driver, window)
+    stretched = document.ActiveObject
+    driver.check("anisotropic: the panel opens in its anisotropic mode",
+                 panel.findChild(QtGui.QGroupBox, "metric_group").isVisible()
+                 and stretched.Algorithm == "Anisotropic", stretched.Algorithm)
+    for axis, size in zip("xyz", ("2 mm", "2 mm", "0.5 mm")):
+        type_quantity(panel, f"metric_size_{axis}", size)
+    task_button(window, Buttons.Apply).click()
+    seconds = driver.wait_until(lambda: status(panel).startswith(FINISHED), 60, "the anisotropic mesh")
+    driver.result["anisotropic_mesh_s"] = round(seconds, 2)
+    driver.check("anisotropic: Apply meshed", status(panel).startswith("Meshed"), status(panel))
+    femmesh = stretched.FemMesh
+    stretched_counts = {"nodes": femmesh.NodeCount, "volumes": femmesh.VolumeCount}
+    native = json.loads(stretched.MeshStatistics or "{}").get("native", {})
+    driver.result["anisotropic"] = {**stretched_counts, "inconsistent_stars": native.get("inconsistent_stars"),
+                                    **{k: v for k, v in native.items() if k.startswith("metric_")}}
+    driver.check("anisotropic: Algorithm and metric sizes kept",
+                 stretched.Algorithm == "Anisotropic" and stretched.MetricSource == "Constant sizes"
+                 and tuple(stretched.MetricSizes) == (2.0, 2.0, 0.5),
+                 [stretched.Algorithm, stretched.MetricSource, tuple(stretched.MetricSizes)])
+    driver.check("anisotropic: the FemMesh has tetrahedra, not the interleaved counts",
+                 stretched_counts["volumes"] > 0 and stretched_counts["volumes"] != counts["volumes"],
+                 [stretched_counts, counts])
+    # 0 in every run on this slab so far (the mesher is deterministic at Seed 0).
+    driver.check("anisotropic: no inconsistent stars left", native.get("inconsistent_stars") == 0,
+                 native.get("inconsistent_stars", sorted(native)))
+    summary = panel.findChild(QtGui.QLabel, "summary_label").text()
+    driver.check("anisotropic: panel summary shows the measures in the metric",
+                 "Edges of metric length in [0.71, 1.41]" in summary
+                 and "Inconsistent stars at the end" in summary, summary)
+    driver.grab(panel, "mesh_panel_anisotropic.png")  # the whole panel, the result below the metric
+    panel.findChild(QtGui.QPushButton, "quality_button").click()
+    dialog = wait_for_widget(driver, window, "FemMesherQualityReport", "the quality report")
+    texts = [label.text() for label in dialog.findChildren(QtGui.QLabel)] if dialog else []
+    driver.check("anisotropic: quality report shows the measures in the metric",
+                 any(t.startswith("Edges of metric length") for t in texts), texts)
+    if dialog is not None:
+        dialog.close()
 
-    driver.step("the panel's anisotropic mode")
+    driver.step("a metric from a CalculiX result: refused, the mesh kept")
+    source = panel.findChild(QtGui.QComboBox, "metric_source")
+    source.setCurrentIndex(source.findText("CalculiX result"))
+    results = panel.findChild(QtGui.QComboBox, "metric_result")
+    results.setCurrentIndex(results.findData(result.Name))
+    task_button(window, Buttons.Apply).click()
+    driver.wait_until(lambda: status(panel).startswith(FINISHED), 10, "the refusal")
+    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+    driver.check("anisotropic: a CalculiX-result metric is refused in the log with the API's message",
+                 status(panel).startswith("Failed (InvalidParameterError)")
+                 and f"a metric derived from the result {result.Label} is not available yet" in log_text,
+                 [status(panel), log_text[-400:]])
+    driver.check("anisotropic: the refusal keeps the mesh and the metric",
+                 stretched.FemMesh.VolumeCount == stretched_counts["volumes"]
+                 and stretched.MetricSource == "Constant sizes" and stretched.MetricResult is None,
+                 [stretched.FemMesh.VolumeCount, stretched.MetricSource])
+    task_button(window, Buttons.Cancel).click()
+    driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
+    for obj in (stretched, result, slab):
+        document.removeObject(obj.Name)
+    freecad_mesher.add_to_analysis(analysis, mesh)
+    document.recompute()
+    driver.check("anisotropic: the block mesh is the analysis's mesh again",
+                 [o for o in analysis.Group if o.isDerivedFrom("Fem::FemMeshObject")] == [mesh])
+
+    driver.step("the panel's anisotropic mode on the interleaved block mesh, Cancel")
     FreeCADGui.Selection.clearSelection()
     double_click_tree_item(window, mesh.Label)
     panel = wait_for_panel(driver, window)
@@ -306,18 +353,6 @@ def check_anisotropic(driver, window, document, box, mesh, counts):
                  metric_group.isVisible()
                  and panel.findChild(QtGui.QAbstractSpinBox, "metric_size_z").isVisible()
                  and not panel.findChild(QtGui.QLineEdit, "metric_file").isVisible())
-    if not available:
-        task_button(window, Buttons.Apply).click()
-        driver.spin(0.3)
-        log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
-        driver.check("anisotropic: Apply says the mesher is not in this build and meshes nothing",
-                     "not available in this build" in log_text and mesh.Algorithm == "Interleaved"
-                     and mesh.FemMesh.VolumeCount == counts["volumes"], [log_text[-300:], mesh.Algorithm])
-        task_button(window, Buttons.Ok).click()
-        driver.spin(0.3)
-        driver.check("anisotropic: OK does not keep a mesher this build lacks",
-                     FreeCADGui.Control.activeDialog() and mesh.Algorithm == "Interleaved", mesh.Algorithm)
-    driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_panel_anisotropic.png")
     task_button(window, Buttons.Cancel).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
     driver.check("anisotropic: Cancel leaves the mesh object as it was",
@@ -330,14 +365,7 @@ def check_quality_report(driver, window, document, mesh):
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, mesh.Name)
     toolbar_action(window, "FEM Mesher", "Mesh quality report").trigger()
-    dialog = None
-
-    def dialog_open():
-        nonlocal dialog
-        dialog = find_widget(window, object_name="FemMesherQualityReport")
-        return dialog is not None
-
-    driver.wait_until(dialog_open, 20, "the quality report")
+    dialog = wait_for_widget(driver, window, "FemMesherQualityReport", "the quality report")
     report = json.loads(mesh.MeshStatistics)["quality"]
     texts = [label.text() for label in dialog.findChildren(QtGui.QLabel)]
     driver.check("report shows the minimum dihedral", f"{report['min_dihedral']:.2f}°" in texts, texts)
