@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <exception>
 #include <new>
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fcm/input_error.h"
@@ -19,7 +21,8 @@ enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLi
 const char* kUsage =
     "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--facet-distance E]\n"
     "               [--facet-radius-edge R] [--radius-edge-ratio R] [--seed N] [--max-vertices N]\n"
-    "               [--mode refine|refine-then-optimize|interleaved] [--nodt-iterations N]\n"
+    "               [--mode refine|refine-then-optimize|interleaved] [--batches half|independent-sets]\n"
+    "               [--nodt-iterations N]\n"
     "               [--sliver-bound DEG] [--perturbation-tries N] [--lock-interval MIN,MAX]\n"
     "               [--local-sizes FILE]   (lines 'Solid|Face|Edge|Vertex INDEX SIZE')\n"
     "       fcm-tet --validate INPUT.mesh\n"
@@ -27,6 +30,21 @@ const char* kUsage =
 
 [[noreturn]] void parameter_error(const std::string& message) {
   throw fcm::InputError(fcm::InputErrorKind::parameter, message);
+}
+
+// The value of an option taking one of a few names (--mode, --batches).
+template <typename Choice>
+Choice parse_choice(const std::string& option, const std::string& value,
+                    std::initializer_list<std::pair<const char*, Choice>> choices) {
+  std::string names;
+  std::size_t index = 0;
+  for (const auto& [name, choice] : choices) {
+    if (value == name) return choice;
+    names += index == 0 ? "" : index + 1 == choices.size() ? " or " : ", ";
+    names += name;
+    ++index;
+  }
+  parameter_error(option + " expects " + names + ", got '" + value + "'");
 }
 
 double parse_number(const std::string& option, const char* text) {
@@ -83,15 +101,12 @@ CommandLine parse(int argc, char** argv) {
     } else if (arg == "--max-vertices") {
       cl.parameters.max_vertices = parse_integer(arg, value());
     } else if (arg == "--mode") {
-      std::string mode = value();
-      if (mode == "refine")
-        cl.parameters.mode = fcm::MeshMode::refine;
-      else if (mode == "refine-then-optimize")
-        cl.parameters.mode = fcm::MeshMode::refine_then_optimize;
-      else if (mode == "interleaved")
-        cl.parameters.mode = fcm::MeshMode::interleaved;
-      else
-        parameter_error("--mode expects refine, refine-then-optimize or interleaved, got '" + mode + "'");
+      cl.parameters.mode = parse_choice<fcm::MeshMode>(arg, value(), {{"refine", fcm::MeshMode::refine},
+                                                       {"refine-then-optimize", fcm::MeshMode::refine_then_optimize},
+                                                       {"interleaved", fcm::MeshMode::interleaved}});
+    } else if (arg == "--batches") {
+      cl.parameters.batches = parse_choice<fcm::BatchRule>(arg, value(), {{"half", fcm::BatchRule::half_vertex_count},
+                                                          {"independent-sets", fcm::BatchRule::independent_sets}});
     } else if (arg == "--nodt-iterations") {
       cl.parameters.nodt_iterations = static_cast<int>(parse_integer(arg, value()));
     } else if (arg == "--perturbation-tries") {

@@ -139,8 +139,12 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
     // Algorithm 1: while refinement inserts Steiner points, optimise.
     constexpr int kPassesPerBatch = 1;
     while (true) {
-      long batch = std::max<long>(64, static_cast<long>(rd.number_of_vertices()) / 2);
-      result.status = refinement.run(batch, inserted);
+      if (parameters.batches == BatchRule::independent_sets) {
+        result.status = refinement.run_independent_set(inserted);
+      } else {
+        long batch = std::max<long>(64, static_cast<long>(rd.number_of_vertices()) / 2);
+        result.status = refinement.run(batch, inserted);
+      }
       ++batches;
       refine_progress("batch " + std::to_string(batches) + ": " + std::to_string(inserted) + " inserted");
       if (inserted == 0 || result.status != MeshStatus::success) break;

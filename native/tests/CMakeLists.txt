@@ -28,6 +28,9 @@ fcm_check(quality_cylinder cylinder --args "--max-size 2" --expect-stat "boundar
           --expect-stat "min_dihedral>=14")
 fcm_check(quality_wedge30 wedge --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=14")
 fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps=0")
+fcm_check(mode_independent_sets cylinder --args "--max-size 2 --batches independent-sets"
+          --expect-stat "boundary_caps=0" --expect-stat "independent_sets>=2" --expect-stat "min_dihedral>=14")
+fcm_check(bad_batches cube --args "--max-size 2 --batches all" --expect-exit 3 --expect-message "batches expects")
 fcm_check(deterministic_seed cube --args "--max-size 2 --seed 7" --expect-stat "tets_dihedral_under_5=0")
 fcm_check(bad_mode cube --args "--max-size 2 --mode fast" --expect-exit 3 --expect-message "mode expects")
 fcm_check(limit_reached cube --args "--max-size 0.5 --max-vertices 100" --expect-exit 4 --expect-message "max-vertices")

@@ -14,6 +14,11 @@ namespace fcm {
 // interleaved with optimisation (Algorithm 1, the default).
 enum class MeshMode { refine, refine_then_optimize, interleaved };
 
+// How the interleaved mode forms its refinement batches: half the vertex count of Steiner points
+// in priority order (the default: fewest NODT passes), or Algorithm 2's independent sets of
+// conflict regions with multiple-choice selection (paper 2.4.3: fewer vertices, many more passes).
+enum class BatchRule { half_vertex_count, independent_sets };
+
 // A mesh region: a maximum size on one B-rep entity (FreeCAD's 1-based Solid/Face/Edge/Vertex
 // index; a solid is a subdomain, a face a patch, an edge a crease, a vertex a corner's ref).
 struct LocalSize {
@@ -32,6 +37,7 @@ struct MeshParameters {
   unsigned seed = 0;
   long max_vertices = 5000000;
   MeshMode mode = MeshMode::interleaved;
+  BatchRule batches = BatchRule::half_vertex_count;
   int nodt_iterations = 20;        // NODT passes: per batch 2 (interleaved), all at the end (refine-then-optimize)
   double sliver_bound = 15;        // perturbation target: no mesh cell with a dihedral angle under this (degrees)
   int perturbation_tries = 100;    // per vertex and round (paper 2.6)
