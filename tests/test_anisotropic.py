@@ -5,6 +5,7 @@ import json
 import numpy as np
 import pytest
 
+import FreeCAD
 import Part
 
 import freecad_mesher
@@ -79,4 +80,13 @@ def test_a_metric_for_the_interleaved_mesher_is_refused(doc):
     before = [o.Name for o in doc.Objects]
     with pytest.raises(InvalidParameterError, match="metric= applies to algorithm='anisotropic' only"):
         freecad_mesher.make_mesh(doc, part, max_size=2.0, metric=STRETCHED)
+    assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_multi_solid_part_is_refused_by_the_anisotropic_mesher(doc):
+    touching = Part.makeCompound([Part.makeBox(10, 10, 4), Part.makeBox(10, 10, 4, FreeCAD.Vector(10, 0, 0))])
+    part = add_part(doc, touching, "TwoBoxes")
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(InvalidParameterError, match="meshes a single solid and this part has 2"):
+        freecad_mesher.make_mesh(doc, part, max_size=2.0, algorithm="anisotropic", metric=STRETCHED)
     assert [o.Name for o in doc.Objects] == before

@@ -37,6 +37,11 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     report("inventory", 0, 1, "reading the B-rep")
     inventory = take_inventory(shape, parameters.fragment_overlaps)
     check_shape(inventory, parameters)
+    if field is not None and len(inventory.solids) > 1:
+        raise InvalidParameterError(
+            f"the anisotropic mesher meshes a single solid and this part has "
+            f"{len(inventory.solids)}: mesh it with the interleaved mesher (algorithm='interleaved'), "
+            f"which keeps the interfaces conforming")
     local_sizes = meshed_local_sizes(inventory, parameters.local_sizes) if field is None else []
     parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
                               _finer_solids(inventory, local_sizes))
