@@ -1,5 +1,6 @@
 """Metric fields from a finite-element result (a nodal field of a CalculiX result: von Mises
-stress or displacement magnitude on the analysis mesh), for the anisotropic mesher (`make_mesh(..., algorithm="anisotropic", metric=...)`).
+stress or displacement magnitude on the analysis mesh), for the anisotropic mesher
+(`make_mesh(..., algorithm="anisotropic", metric=...)`).
 Not written yet: the scripted loop mesh -> solve -> metric -> remesh -> solve around
 app/calculix.run_static_analysis (README, "Anisotropic meshing").
 

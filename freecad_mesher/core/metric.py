@@ -2,7 +2,8 @@
 
 A metric M (3x3 symmetric positive definite, in mm^-2) asks for unit edges in M: an edge v is
 right when sqrt(v^T M v) = 1, so M = diag(1/hx^2, 1/hy^2, 1/hz^2) asks for sizes hx, hy, hz along
-the axes. `metric` as accepted by `make_mesh(..., algorithm="anisotropic", metric=...)` and `pipeline.mesh_shape(metric=...)`:
+the axes. `metric` as accepted by `make_mesh(..., algorithm="anisotropic", metric=...)` and
+`pipeline.mesh_shape(metric=...)`:
 
 - a 3x3 SPD tensor (nested list or numpy array): the same metric everywhere;
 - a path (str or Path) to a MEDIT `.sol` file (SolAtVertices, one symmetric tensor per vertex,
