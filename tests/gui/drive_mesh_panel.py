@@ -43,11 +43,7 @@ def main(driver):
     check_toolbar(driver, window, "FEM Mesher", "our workbench")
 
     driver.step("mesh command on the selected box")
-    FreeCADGui.Selection.clearSelection()
-    FreeCADGui.Selection.addSelection(document.Name, box.Name)
-    toolbar_action(window, "FEM Mesher", "Mesh with the interleaved Delaunay mesher").trigger()
-    panel = wait_for_panel(driver, window)
-    mesh = document.ActiveObject
+    panel, mesh = run_mesh_command(driver, window, document, box, "Mesh with the interleaved Delaunay mesher")
     driver.check("command created an interleaved mesh object",
                  getattr(mesh.Proxy, "Type", "") == "FemMesher::InterleavedMesh", mesh.Name)
     driver.check("new mesh is in the active analysis", mesh in analysis.Group)
@@ -271,11 +267,7 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     slab.Shape = Part.makeBox(10, 10, 4, FreeCAD.Vector(0, 15, 0))
     result = ObjectsFem.makeResultMechanical(document, "CcxResult")  # listed by the panel it opens
     document.recompute()
-    FreeCADGui.Selection.clearSelection()
-    FreeCADGui.Selection.addSelection(document.Name, slab.Name)
-    toolbar_action(window, "FEM Mesher", "Mesh anisotropically").trigger()
-    panel = wait_for_panel(driver, window)
-    stretched = document.ActiveObject
+    panel, stretched = run_mesh_command(driver, window, document, slab, "Mesh anisotropically")
     driver.check("anisotropic: the panel opens in its anisotropic mode",
                  panel.findChild(QtGui.QGroupBox, "metric_group").isVisible()
                  and stretched.Algorithm == "Anisotropic", stretched.Algorithm)
@@ -577,6 +569,14 @@ def face_name(part, predicate):
 def wait_for_widget(driver, window, object_name, what):
     driver.wait_until(lambda: find_widget(window, object_name=object_name) is not None, 20, what)
     return find_widget(window, object_name=object_name)
+
+
+def run_mesh_command(driver, window, document, part, text):
+    """Select `part`, run our toolbar command `text`; returns its panel and the mesh object made."""
+    FreeCADGui.Selection.clearSelection()
+    FreeCADGui.Selection.addSelection(document.Name, part.Name)
+    toolbar_action(window, "FEM Mesher", text).trigger()
+    return wait_for_panel(driver, window), document.ActiveObject
 
 
 def wait_for_panel(driver, window):
