@@ -9,6 +9,7 @@ import Part
 import pytest
 
 from conftest import REPOSITORY, add_part
+from freecad_mesher.app.adaptation import ResultMetric
 from freecad_mesher.app import mesh_object
 from freecad_mesher.core.errors import InvalidParameterError
 
@@ -50,12 +51,13 @@ def test_a_document_from_before_these_properties_gets_them_on_restore(tmp_path):
     doc = FreeCAD.newDocument("Old")
     mesh = mesh_object.create_mesh_object(doc)
     for name in ("MeshRegionList", "MeshGroupList", "Algorithm", "MetricSource", "MetricSizes",
-                 "MetricFile", "MetricResult"):
+                 "MetricFile", "MetricResult", "MetricResultField", "MetricTargetError", "MetricGradation"):
         mesh.removeProperty(name)
     reopened = _saved_and_reopened(doc, tmp_path / "old.FCStd")
     try:
         again = reopened.getObject("FEMMeshInterleaved")
         assert again.MeshRegionList == [] and again.Algorithm == "Interleaved"
+        assert (again.MetricResultField, again.MetricTargetError) == ("von Mises stress", 0.05)
         ObjectsFem.makeMeshRegion(reopened, again, 1.0)  # FEM's factory accepts the restored object
         assert len(again.MeshRegionList) == 1
     finally:
@@ -80,7 +82,8 @@ def test_metric_argument_of_each_source(doc, tmp_path):
     mesh.MetricSource = "CalculiX result"
     result = ObjectsFem.makeResultMechanical(doc, "Result")
     mesh.MetricResult = result
-    assert mesh_object.metric_argument(mesh) == result
+    mesh.MetricTargetError, mesh.MetricResultField = 0.02, "displacement"
+    assert mesh_object.metric_argument(mesh) == ResultMetric(result, 0.02, "displacement")
 
 
 @pytest.mark.parametrize("source, setting, named", [
@@ -155,7 +158,10 @@ def test_store_algorithm_keeps_what_metric_argument_gives_back(doc, tmp_path):
     assert mesh.MetricSource == "MEDIT .sol file" and mesh_object.metric_argument(mesh) == str(sol)
     result = ObjectsFem.makeResultMechanical(doc, "Result")
     mesh_object.store_algorithm(mesh, "anisotropic", result)
-    assert mesh.MetricSource == "CalculiX result" and mesh_object.metric_argument(mesh) == result
+    assert mesh.MetricSource == "CalculiX result"
+    assert mesh_object.metric_argument(mesh) == ResultMetric(result)
+    mesh_object.store_algorithm(mesh, "anisotropic", ResultMetric(result, 0.01, "displacement", 1.5))
+    assert mesh_object.metric_argument(mesh) == ResultMetric(result, 0.01, "displacement", 1.5)
     mesh_object.store_algorithm(mesh, "interleaved")
     assert mesh.Algorithm == "Interleaved"
 

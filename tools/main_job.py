@@ -18,8 +18,8 @@ import ObjectsFem  # noqa: E402
 import Part  # noqa: E402
 
 import freecad_mesher  # noqa: E402
-from freecad_mesher.app.calculix import run_static_analysis  # noqa: E402
-from freecad_mesher.app.fem_compat import make_ccx_solver, set_quantity  # noqa: E402
+from freecad_mesher.app.calculix import new_static_analysis, run_static_analysis  # noqa: E402
+from freecad_mesher.app.fem_compat import set_quantity  # noqa: E402
 
 MAX_SIZE_MM = 4.0
 PRESSURE_MPA = 10.0
@@ -36,15 +36,7 @@ def main():
     bracket.Shape = Part.read(os.path.join(REPOSITORY, "resources", "examples", "bracket.step"))
     doc.recompute()
 
-    analysis = ObjectsFem.makeAnalysis(doc, "Analysis")
-    solver = make_ccx_solver(doc)
-    solver.AnalysisType = "static"
-    analysis.addObject(solver)
-    material = ObjectsFem.makeMaterialSolid(doc, "Steel")
-    properties = material.Material
-    properties.update({"Name": "Steel", "YoungsModulus": "210000 MPa", "PoissonRatio": "0.30"})
-    material.Material = properties
-    analysis.addObject(material)
+    analysis = new_static_analysis(doc)
     fixed = ObjectsFem.makeConstraintFixed(doc, "FixedBoltHoles")
     fixed.References = [(bracket, cylinder_faces(bracket.Shape, 4.0))]
     analysis.addObject(fixed)

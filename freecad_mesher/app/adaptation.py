@@ -1,8 +1,7 @@
 """Metric fields from a finite-element result (a nodal field of a CalculiX result: von Mises
 stress or displacement magnitude on the analysis mesh), for the anisotropic mesher
-(`make_mesh(..., algorithm="anisotropic", metric=...)`).
-Not written yet: the scripted loop mesh -> solve -> metric -> remesh -> solve around
-app/calculix.run_static_analysis (README, "Anisotropic meshing").
+(`make_mesh(..., algorithm="anisotropic", metric=result_object)` or `metric=ResultMetric(...)`),
+and the scripted loop mesh -> solve -> metric -> remesh -> solve (`adapt_to_result`).
 
 The metric is the classical interpolation-error one (Frey and Alauzet): for a nodal field u
 (von Mises stress or displacement magnitude) with recovered Hessian H = R diag(l_i) R^T, the P1
@@ -11,12 +10,20 @@ gives M = C_d / target_error * R diag(|l_i|) R^T, C_d = 9/32 in 3D, with every s
 [h_min, h_max] and the size growth between neighbouring nodes bounded by `gradation`.
 The Hessian is recovered per node by a least-squares quadratic fit over its two-ring.
 """
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..core.errors import InvalidParameterError
 from ..core.metric import BackgroundMetric, MAX_ANISOTROPY_RATIO
 
 _C_3D = 9.0 / 32.0
+
+# The nodal fields of a FEM result object a metric can follow: property name per field name.
+RESULT_FIELDS = {"von Mises stress": "vonMises", "displacement": "DisplacementLengths"}
+DEFAULT_RESULT_FIELD = "von Mises stress"
+DEFAULT_RELATIVE_ERROR = 0.05  # of the field's peak magnitude
+DEFAULT_GRADATION = 2.0
 
 
 def recovered_hessians(points, tets, values):
@@ -85,3 +92,73 @@ def metric_from_result(points, tets, values, target_error, h_min, h_max, gradati
     tets = np.asarray(tets, dtype=np.int64)[:, :4]
     metrics = metric_from_hessians(recovered_hessians(points, tets, values), target_error, h_min, h_max)
     return BackgroundMetric(points, tets, graded(points, tets, metrics, gradation))
+
+
+@dataclass
+class ResultMetric:
+    """The metric derived from a nodal field of a FEM result object: `make_mesh`'s
+    `metric=ResultMetric(result, relative_error=0.03)`; a bare result object means the defaults.
+
+    The target interpolation error is `relative_error` times the field's peak magnitude; sizes
+    lie in [h_min, h_max], which the mesh's min_size and max_size give."""
+    result: object
+    relative_error: float = DEFAULT_RELATIVE_ERROR
+    field: str = DEFAULT_RESULT_FIELD
+    gradation: float = DEFAULT_GRADATION
+
+    def __post_init__(self):
+        if not (hasattr(self.result, "isDerivedFrom") and self.result.isDerivedFrom("Fem::FemResultObject")):
+            raise InvalidParameterError(f"ResultMetric needs a FEM result object, got {self.result!r}")
+        if self.field not in RESULT_FIELDS:
+            raise InvalidParameterError(f"the result field must be one of {', '.join(RESULT_FIELDS)}, "
+                                        f"got {self.field!r}")
+        if not (isinstance(self.relative_error, (int, float)) and 0 < self.relative_error < 1):
+            raise InvalidParameterError(
+                f"relative_error must lie in (0, 1) (a fraction of the field's peak), got {self.relative_error!r}")
+        if not (isinstance(self.gradation, (int, float)) and self.gradation > 1):
+            raise InvalidParameterError(f"gradation must exceed 1, got {self.gradation!r}")
+
+    def metric_field(self, h_max, h_min):
+        """The BackgroundMetric on the result's mesh for sizes in [h_min, h_max] (mm)."""
+        points, tets, values = nodal_field(self.result, self.field)
+        peak = float(np.max(np.abs(values)))
+        if not np.isfinite(peak) or peak == 0.0:
+            raise InvalidParameterError(
+                f"the {self.field} of {self.result.Label} is {peak:g} everywhere: no metric can follow it")
+        return metric_from_result(points, tets, values, self.relative_error * peak,
+                                  h_min, h_max, self.gradation)
+
+
+def result_metric(metric):
+    """`metric` as a ResultMetric when it names a FEM result (a result object or a ResultMetric),
+    else None."""
+    if isinstance(metric, ResultMetric):
+        return metric
+    if hasattr(metric, "isDerivedFrom") and metric.isDerivedFrom("Fem::FemResultObject"):
+        return ResultMetric(metric)
+    return None
+
+
+def nodal_field(result, field=DEFAULT_RESULT_FIELD):
+    """(points, tets, values) of a FEM result on the corner nodes of its mesh's tetrahedra.
+
+    tet10 mid-nodes are left out: the Hessian fit works on the linear tets' two-rings."""
+    mesh = getattr(result, "Mesh", None)
+    femmesh = getattr(mesh, "FemMesh", None)
+    if femmesh is None or femmesh.VolumeCount == 0:
+        raise InvalidParameterError(f"{result.Label} has no volume mesh to derive a metric from")
+    node_ids = list(result.NodeNumbers)
+    values = list(getattr(result, RESULT_FIELDS[field]))
+    if len(values) != len(node_ids):
+        raise InvalidParameterError(f"{result.Label} holds {len(values)} {field} values for "
+                                    f"{len(node_ids)} nodes: run the analysis again")
+    value_of = dict(zip(node_ids, values))
+    corners = np.array([femmesh.getElementNodes(volume)[:4] for volume in femmesh.Volumes], dtype=np.int64)
+    used, tets = np.unique(corners, return_inverse=True)
+    missing = [int(node) for node in used if int(node) not in value_of]
+    if missing:
+        raise InvalidParameterError(f"{result.Label} has no {field} at {len(missing)} mesh nodes "
+                                    f"(node {missing[0]} first): the result does not belong to its mesh")
+    nodes = femmesh.Nodes
+    points = np.array([tuple(nodes[int(node)]) for node in used], dtype=float)
+    return points, tets.reshape(-1, 4), np.array([value_of[int(node)] for node in used], dtype=float)

@@ -6,6 +6,7 @@ import FreeCAD
 
 from ..core.errors import InvalidGeometryError, InvalidParameterError, MeshingError
 from ..core.parameters import MeshParameters
+from .adaptation import ResultMetric, result_metric
 from .femmesh_quality import femmesh_quality
 from .femmesh_writer import build_femmesh
 from .mesh_object import create_mesh_object, is_interleaved_mesh, metric_argument, store_algorithm
@@ -24,15 +25,16 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
     time_limit_s, memory_limit_mb, local_sizes=[("Solid", 2, 1.5), ("Face", 3, "0.5 mm")],
     fragment_overlaps (see README). algorithm="anisotropic" meshes with the star-set mesher,
-    whose sizes come from `metric` (a 3x3 tensor in mm^-2, a MEDIT .sol file; see
-    core/metric.py). On failure MeshingError is raised and the document is left as it was.
+    whose sizes come from `metric` (a 3x3 tensor in mm^-2, a MEDIT .sol file, see
+    core/metric.py; or a FEM result object or app/adaptation.ResultMetric, whose field the
+    metric follows, with sizes in [min_size, max_size]). On failure MeshingError is raised and the document is left as it was.
     """
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     shape = _shape_of(part_obj)
-    metric = _metric_for(algorithm, metric)
-    volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None, metric).run(
-        progress, should_cancel)
+    metric = _checked_metric(algorithm, metric)
+    volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None,
+                              _mesher_metric(metric, parameters)).run(progress, should_cancel)
     femmesh = _checked_femmesh(volume_mesh, group_plan(volume_mesh, analysis, part_obj), {}, parameters)
     obj = _new_mesh_object(doc, part_obj, parameters, algorithm, metric)
     try:
@@ -51,7 +53,7 @@ def make_mesh_object(doc, part_obj, max_size, element_order="2nd", algorithm="in
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
     _shape_of(part_obj)
-    return _new_mesh_object(doc, part_obj, parameters, algorithm, _metric_for(algorithm, metric))
+    return _new_mesh_object(doc, part_obj, parameters, algorithm, _checked_metric(algorithm, metric))
 
 
 def add_to_analysis(analysis, mesh_obj):
@@ -95,7 +97,7 @@ def prepare_mesh(mesh_obj):
         raise InvalidGeometryError(f"{mesh_obj.Label} has no Shape to mesh")
     metric = None
     if mesh_obj.Algorithm == "Anisotropic":
-        metric = _metric_for("anisotropic", metric_argument(mesh_obj))
+        metric = _mesher_metric(metric_argument(mesh_obj), parameters)
     return MeshRequest(_shape_of(mesh_obj.Shape).copy(), parameters,
                        preferences.executable_path() or None, metric)
 
@@ -181,16 +183,20 @@ def _analysis_of(obj):
     return None
 
 
-def _metric_for(algorithm, metric):
+def _checked_metric(algorithm, metric):
     """The metric the anisotropic mesher gets (None for the interleaved one), checked early."""
     if str(algorithm).lower() != "anisotropic":
         if metric is not None:
             raise InvalidParameterError("metric= applies to algorithm='anisotropic' only")
         return None
-    if hasattr(metric, "isDerivedFrom") and metric.isDerivedFrom("Fem::FemResultObject"):
-        raise InvalidParameterError(
-            f"a metric derived from the result {metric.Label} is not available yet: derive one with "
-            f"freecad_mesher.app.adaptation.metric_from_result and pass it, or give a tensor or .sol file")
+    return result_metric(metric) or metric
+
+
+def _mesher_metric(metric, parameters):
+    """A metric fcm-aniso can read: one from a FEM result is derived here, in the main thread
+    (it reads the result object), for sizes in [min_size, max_size]."""
+    if isinstance(metric, ResultMetric):
+        return metric.metric_field(parameters.max_size, parameters.min_size)
     return metric
 
 

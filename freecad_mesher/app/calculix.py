@@ -1,13 +1,29 @@
-"""Run a FEM analysis with CalculiX (FreeCAD's ccxtools) and return the result object."""
+"""Set up and run a static FEM analysis with CalculiX (FreeCAD's ccxtools)."""
 import os
 
+import ObjectsFem
 from femtools import ccxtools
+
+from .fem_compat import make_ccx_solver
 
 
 class CalculixError(RuntimeError):
     """CalculiX could not be run on the analysis, or gave no result."""
 
 
+def new_static_analysis(doc, material="Steel", youngs_modulus="210000 MPa", poisson_ratio=0.30):
+    """An analysis with a static CalculiX solver and one linear elastic solid material; the
+    caller adds the constraints and the mesh."""
+    analysis = ObjectsFem.makeAnalysis(doc, "Analysis")
+    solver = make_ccx_solver(doc)
+    solver.AnalysisType = "static"
+    analysis.addObject(solver)
+    solid = ObjectsFem.makeMaterialSolid(doc, material)
+    properties = solid.Material
+    properties.update({"Name": material, "YoungsModulus": youngs_modulus, "PoissonRatio": f"{poisson_ratio}"})
+    solid.Material = properties
+    analysis.addObject(solid)
+    return analysis
 
 
 def run_static_analysis(analysis, working_dir):

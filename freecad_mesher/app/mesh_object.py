@@ -13,7 +13,10 @@ The anisotropic mesher reads `Algorithm` and the metric: `MetricSource` chooses 
 - "Constant sizes": `MetricSizes` (h_x, h_y, h_z in mm along the part's X, Y, Z axes), the metric
   M = diag(1/h_x^2, 1/h_y^2, 1/h_z^2) in mm^-2; a rotated constant metric is given as a .sol file;
 - "MEDIT .sol file": `MetricFile`, a .sol with its background .mesh beside it (same stem);
-- "CalculiX result": `MetricResult`, a FEM result object of the analysis.
+- "CalculiX result": `MetricResult`, a FEM result object of the analysis; the metric bounds the
+  interpolation error of its `MetricResultField` (von Mises stress or displacement) to
+  `MetricTargetError` times the field's peak, with sizes in [MinSize, MaxSize] growing at most by
+  `MetricGradation` (app/adaptation.ResultMetric).
 metric_argument(obj) turns them into the `metric=` argument of make_mesh/make_mesh_object and
 store_algorithm(obj, algorithm, metric) writes such an argument into them.
 """
@@ -23,6 +26,8 @@ import os
 import FreeCAD
 
 from ..core.errors import InvalidParameterError
+from ..core.metric import ConstantMetric, MetricField
+from .adaptation import DEFAULT_GRADATION, DEFAULT_RELATIVE_ERROR, RESULT_FIELDS, ResultMetric, result_metric
 
 MESH_OBJECT_TYPE = "FemMesher::InterleavedMesh"
 # FreeCAD 1.0 has a mesh base type with a built-in `Shape` link; 0.20 gets our own property.
@@ -112,6 +117,15 @@ class InterleavedMeshProxy(StatelessProxy):
             "MEDIT .sol metric file; its background mesh is the .mesh file of the same name beside it", "")
         add("App::PropertyLink", "MetricResult", "Anisotropic metric",
             "FEM result object (CalculiX) the metric is derived from", None)
+        add_choice("MetricResultField", "Anisotropic metric",
+                   "Nodal field of MetricResult whose interpolation error the metric bounds",
+                   tuple(RESULT_FIELDS))
+        add("App::PropertyFloat", "MetricTargetError", "Anisotropic metric",
+            "Interpolation error the metric from MetricResult aims at, as a fraction of the "
+            "field's peak (sizes between MinSize and MaxSize)", DEFAULT_RELATIVE_ERROR)
+        add("App::PropertyFloat", "MetricGradation", "Anisotropic metric",
+            "Largest growth of the size from MetricResult between neighbours, per unit length "
+            "in the metric (above 1)", DEFAULT_GRADATION)
 
     def execute(self, obj):
         pass  # meshing runs on explicit request only
@@ -135,12 +149,14 @@ def is_interleaved_mesh(obj):
 
 def metric_argument(obj):
     """The `metric=` argument the object's metric properties describe (see metric_from)."""
-    return metric_from(obj.Label, obj.MetricSource, tuple(obj.MetricSizes), obj.MetricFile, obj.MetricResult)
+    return metric_from(obj.Label, obj.MetricSource, tuple(obj.MetricSizes), obj.MetricFile, obj.MetricResult,
+                       obj.MetricTargetError, obj.MetricResultField, obj.MetricGradation)
 
 
-def metric_from(label, source, sizes, path, result):
+def metric_from(label, source, sizes, path, result, relative_error=DEFAULT_RELATIVE_ERROR,
+                field=next(iter(RESULT_FIELDS)), gradation=DEFAULT_GRADATION):
     """The `metric=` argument of one of METRIC_SOURCES, checked: a 3x3 tensor (nested lists,
-    mm^-2) from three sizes in mm, the path of a .sol file, or the FEM result object."""
+    mm^-2) from three sizes in mm, the path of a .sol file, or a ResultMetric of the FEM result."""
     if source == "Constant sizes":
         if not all(size > 0 for size in sizes):
             raise InvalidParameterError(
@@ -154,7 +170,10 @@ def metric_from(label, source, sizes, path, result):
     if result is None:
         raise InvalidParameterError(f"{label}: MetricResult is empty: choose the CalculiX result "
                                     f"the metric is derived from")
-    return result
+    try:
+        return ResultMetric(result, relative_error, field, gradation)
+    except InvalidParameterError as error:
+        raise InvalidParameterError(f"{label}: {error}") from None
 
 
 def sizes_to_tensor(sizes):
@@ -181,14 +200,23 @@ def store_algorithm(obj, algorithm, metric=None):
 def _store_metric(obj, metric):
     if isinstance(metric, (str, os.PathLike)):
         obj.MetricSource, obj.MetricFile = "MEDIT .sol file", os.fspath(metric)
-    elif hasattr(metric, "isDerivedFrom") and metric.isDerivedFrom("Fem::FemResultObject"):
-        obj.MetricSource, obj.MetricResult = "CalculiX result", metric
+    elif result_metric(metric) is not None:
+        from_result = result_metric(metric)
+        obj.MetricSource, obj.MetricResult = "CalculiX result", from_result.result
+        obj.MetricTargetError, obj.MetricResultField = from_result.relative_error, from_result.field
+        obj.MetricGradation = from_result.gradation
+    elif isinstance(metric, MetricField) and not isinstance(metric, ConstantMetric):
+        raise InvalidParameterError(
+            f"a {type(metric).__name__} cannot be kept in the document: write it as a MEDIT .sol "
+            f"file (BackgroundMetric.write, core/metric.py) and pass the file's path, or pass the "
+            f"FEM result object it comes from")
     elif callable(metric):
         raise InvalidParameterError(
             "a metric given as a function cannot be kept in the document: sample it into a MEDIT "
             ".sol file (freecad_mesher.core.metric) and pass the file's path")
     else:
-        obj.MetricSource, obj.MetricSizes = "Constant sizes", FreeCAD.Vector(*_diagonal_sizes(metric))
+        tensor = metric.tensor if isinstance(metric, ConstantMetric) else metric
+        obj.MetricSource, obj.MetricSizes = "Constant sizes", FreeCAD.Vector(*_diagonal_sizes(tensor))
 
 
 def _diagonal_sizes(tensor):

@@ -256,7 +256,7 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
 
 def check_anisotropic(driver, window, document, analysis, mesh, counts):
     """The command and a real anisotropic mesh on a small slab of its own (the block with its bore
-    meshes anisotropically for minutes), a CalculiX-result metric refused with the API's message,
+    meshes anisotropically for minutes), a metric from an empty CalculiX result (no mesh) refused with the API's message,
     then the block mesh's panel switched to the anisotropic mode and cancelled. The slab, its
     mesh and the result go again and the block mesh is the analysis's mesh once more."""
     import ObjectsFem
@@ -265,7 +265,7 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     driver.step("Mesh anisotropically: a slab, sizes 2, 2, 0.5 mm, Apply")
     slab = document.addObject("Part::Feature", "Slab")
     slab.Shape = Part.makeBox(10, 10, 4, FreeCAD.Vector(0, 15, 0))
-    result = ObjectsFem.makeResultMechanical(document, "CcxResult")  # listed by the panel it opens
+    result = ObjectsFem.makeResultMechanical(document, "CcxResult")  # listed by the panel; empty: no mesh
     document.recompute()
     panel, stretched = run_mesh_command(driver, window, document, slab, "Mesh anisotropically")
     driver.check("anisotropic: the panel opens in its anisotropic mode",
@@ -305,7 +305,7 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     if dialog is not None:
         dialog.close()
 
-    driver.step("a metric from a CalculiX result: refused, the mesh kept")
+    driver.step("a metric from a CalculiX result that has no mesh: refused, the mesh kept")
     source = panel.findChild(QtGui.QComboBox, "metric_source")
     source.setCurrentIndex(source.findText("CalculiX result"))
     results = panel.findChild(QtGui.QComboBox, "metric_result")
@@ -313,9 +313,9 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     task_button(window, Buttons.Apply).click()
     driver.wait_until(lambda: status(panel).startswith(FINISHED), 10, "the refusal")
     log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
-    driver.check("anisotropic: a CalculiX-result metric is refused in the log with the API's message",
+    driver.check("anisotropic: a metric from a result without a mesh is refused in the log with the API's message",
                  status(panel).startswith("Failed (InvalidParameterError)")
-                 and f"a metric derived from the result {result.Label} is not available yet" in log_text,
+                 and f"{result.Label} has no volume mesh to derive a metric from" in log_text,
                  [status(panel), log_text[-400:]])
     driver.check("anisotropic: the refusal keeps the mesh and the metric",
                  stretched.FemMesh.VolumeCount == stretched_counts["volumes"]

@@ -1,0 +1,149 @@
+"""Issue 4's CAD case: a thin plate with a hole under tension, the stress concentration at the hole
+computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anisotropic meshes
+adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
+
+    /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 8]
+        [--error 0.05] [--cycles 2] [--out bench/aniso/results]
+
+The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
+The face x = 0 is held in x only and two of its corners in y and z (no rigid motion, no clamping
+singularity); the face x = 100 is pulled by 100 MPa. The peak is the largest nodal von Mises
+stress within 1 mm of the hole (the concentration); its error is against the isotropic mesh at
+`--reference`, the finest. For each mesh: nodes, tets, peak, error, meshing and solving time.
+"""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPOSITORY = HERE.parents[1]
+sys.path.insert(0, str(REPOSITORY / "tests"))
+import conftest  # noqa: E402,F401  (FreeCAD paths, the checkout first)
+
+import FreeCAD  # noqa: E402
+import ObjectsFem  # noqa: E402
+import Part  # noqa: E402
+
+import freecad_mesher  # noqa: E402
+from freecad_mesher.app.adaptation_loop import adapt_to_result  # noqa: E402
+from freecad_mesher.app.calculix import new_static_analysis, run_static_analysis  # noqa: E402
+from freecad_mesher.app.fem_compat import set_quantity  # noqa: E402
+
+LENGTH, WIDTH, THICKNESS, HOLE_RADIUS = 100.0, 40.0, 3.0, 8.0
+TENSION_MPA = 100.0
+NEAR_HOLE_MM = 1.0
+
+
+def plate_document():
+    doc = FreeCAD.newDocument("PlateWithHole")
+    plate = doc.addObject("Part::Feature", "Plate")
+    hole = Part.makeCylinder(HOLE_RADIUS, THICKNESS, FreeCAD.Vector(LENGTH / 2, WIDTH / 2, 0))
+    plate.Shape = Part.makeBox(LENGTH, WIDTH, THICKNESS).cut(hole)
+    analysis = new_static_analysis(doc)
+    shape = plate.Shape
+    held = _face_at(shape, lambda c: abs(c.x) < 1e-6)
+    pulled = _face_at(shape, lambda c: abs(c.x - LENGTH) < 1e-6)
+    _displacement(doc, analysis, "HeldInX", [(plate, held)], x=True)
+    _displacement(doc, analysis, "HeldInYZ", [(plate, _vertex_at(shape, 0.0, 0.0, 0.0))], y=True, z=True)
+    _displacement(doc, analysis, "HeldInZ", [(plate, _vertex_at(shape, 0.0, WIDTH, 0.0))], z=True)
+    pressure = ObjectsFem.makeConstraintPressure(doc, "Tension")
+    pressure.References = [(plate, pulled)]
+    set_quantity(pressure, "Pressure", TENSION_MPA, "MPa")
+    pressure.Reversed = True  # a pull, not a push
+    analysis.addObject(pressure)
+    doc.recompute()
+    return doc, analysis, plate
+
+
+def _face_at(shape, where):
+    return next(f"Face{i}" for i, face in enumerate(shape.Faces, start=1) if where(face.CenterOfMass))
+
+
+def _vertex_at(shape, x, y, z):
+    return next(f"Vertex{i}" for i, vertex in enumerate(shape.Vertexes, start=1)
+                if (vertex.Point - FreeCAD.Vector(x, y, z)).Length < 1e-6)
+
+
+def _displacement(doc, analysis, name, references, x=False, y=False, z=False):
+    constraint = ObjectsFem.makeConstraintDisplacement(doc, name)
+    constraint.References = references
+    for axis, held in (("x", x), ("y", y), ("z", z)):
+        setattr(constraint, f"{axis}Free", not held)
+        setattr(constraint, f"{axis}Fix", held)
+    analysis.addObject(constraint)
+
+
+def peak_near_hole(result):
+    """Largest nodal von Mises stress within NEAR_HOLE_MM of the hole's surface."""
+    nodes = result.Mesh.FemMesh.Nodes
+    centre = FreeCAD.Vector(LENGTH / 2, WIDTH / 2, 0)
+    peak = 0.0
+    for node, stress in zip(result.NodeNumbers, result.vonMises):
+        p = nodes[node]
+        if ((p.x - centre.x) ** 2 + (p.y - centre.y) ** 2) ** 0.5 <= HOLE_RADIUS + NEAR_HOLE_MM:
+            peak = max(peak, stress)
+    return peak
+
+
+def row(kind, size, mesh, result, mesh_s, solve_s):
+    statistics = json.loads(mesh.MeshStatistics or "{}")
+    return {"mesh": kind, "size": size, "nodes": mesh.FemMesh.NodeCount, "tets": mesh.FemMesh.VolumeCount,
+            "peak_mpa": peak_near_hole(result), "mesh_s": round(mesh_s, 2), "solve_s": round(solve_s, 2),
+            "inconsistent_stars": (statistics.get("native") or {}).get("inconsistent_stars")}
+
+
+def isotropic_run(size):
+    doc, analysis, plate = plate_document()
+    started = time.monotonic()
+    mesh = freecad_mesher.make_mesh(doc, plate, max_size=size, analysis=analysis)
+    meshed = time.monotonic()
+    result = run_static_analysis(analysis, f"/tmp/plate_adapt_iso_{size:g}")
+    entry = row("isotropic", size, mesh, result, meshed - started, time.monotonic() - meshed)
+    FreeCAD.closeDocument(doc.Name)
+    return entry
+
+
+def adapted_runs(size, relative_error, cycles):
+    doc, analysis, plate = plate_document()
+    steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
+                            working_dir=f"/tmp/plate_adapt_{size:g}")
+    entries = [row("isotropic start" if i == 0 else f"anisotropic cycle {i}", size, step.mesh, step.result,
+                   step.mesh_seconds, step.solve_seconds) for i, step in enumerate(steps)]
+    FreeCAD.closeDocument(doc.Name)
+    return entries
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--iso", default="8,6,4,3,2", help="isotropic max sizes (mm)")
+    parser.add_argument("--reference", type=float, default=1.5, help="finest isotropic max size (mm)")
+    parser.add_argument("--adapt", type=float, default=8.0, help="max size of the adaptation (mm)")
+    parser.add_argument("--error", type=float, default=0.05, help="relative interpolation error")
+    parser.add_argument("--cycles", type=int, default=2)
+    parser.add_argument("--out", default=str(HERE / "results"))
+    arguments = parser.parse_args()
+
+    rows = [isotropic_run(float(size)) for size in arguments.iso.split(",")]
+    reference = isotropic_run(arguments.reference)
+    rows += adapted_runs(arguments.adapt, arguments.error, arguments.cycles)
+    for entry in rows + [reference]:
+        entry["error_pct"] = 100.0 * (entry["peak_mpa"] - reference["peak_mpa"]) / reference["peak_mpa"]
+    lines = ["| mesh | max size | nodes | tets | peak von Mises at the hole (MPa) | error vs reference | "
+             "mesh s | solve s |", "|---|---|---|---|---|---|---|---|"]
+    for entry in rows + [dict(reference, mesh="isotropic reference")]:
+        lines.append(f"| {entry['mesh']} | {entry['size']:g} | {entry['nodes']} | {entry['tets']} | "
+                     f"{entry['peak_mpa']:.2f} | {entry['error_pct']:+.2f} % | {entry['mesh_s']} | "
+                     f"{entry['solve_s']} |")
+    table = "\n".join(lines)
+    print(table)
+    out = Path(arguments.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "plate_adapt.json").write_text(json.dumps({"rows": rows, "reference": reference}, indent=1))
+    (out / "plate_adapt.md").write_text(
+        f"`/usr/bin/python3 bench/aniso/plate_adapt.py {' '.join(sys.argv[1:])}`\n\n{table}\n")
+
+
+if __name__ == "__main__":
+    main()
