@@ -2,7 +2,7 @@
 computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anisotropic meshes
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
-    /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 8]
+    /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 4]
         [--error 0.05] [--cycles 2] [--out bench/aniso/results]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
@@ -119,7 +119,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--iso", default="8,6,4,3,2", help="isotropic max sizes (mm)")
     parser.add_argument("--reference", type=float, default=1.5, help="finest isotropic max size (mm)")
-    parser.add_argument("--adapt", type=float, default=8.0, help="max size of the adaptation (mm)")
+    parser.add_argument("--adapt", type=float, default=4.0, help="max size of the adaptation (mm); 0: none")
     parser.add_argument("--error", type=float, default=0.05, help="relative interpolation error")
     parser.add_argument("--cycles", type=int, default=2)
     parser.add_argument("--out", default=str(HERE / "results"))
@@ -127,7 +127,8 @@ def main():
 
     rows = [isotropic_run(float(size)) for size in arguments.iso.split(",")]
     reference = isotropic_run(arguments.reference)
-    rows += adapted_runs(arguments.adapt, arguments.error, arguments.cycles)
+    if arguments.adapt > 0:
+        rows += adapted_runs(arguments.adapt, arguments.error, arguments.cycles)
     for entry in rows + [reference]:
         entry["error_pct"] = 100.0 * (entry["peak_mpa"] - reference["peak_mpa"]) / reference["peak_mpa"]
     lines = ["| mesh | max size | nodes | tets | peak von Mises at the hole (MPa) | error vs reference | "
