@@ -45,12 +45,14 @@ _FIELDS = (
     ("MetricSizes", "metric_size", "vector"),
     ("MetricFile", "metric_file", "text"),
     ("MetricResult", "metric_result", "link"),
+    ("MetricResultField", "metric_result_field", "choice"),
+    ("MetricTargetError", "metric_target_error", "float"),
 )
 # The metric widgets each source needs (each <widget>_label follows its widget).
 _METRIC_WIDGETS = {
     "Constant sizes": ("metric_size_x", "metric_size_y", "metric_size_z"),
     "MEDIT .sol file": ("metric_file", "metric_file_button"),
-    "CalculiX result": ("metric_result",),
+    "CalculiX result": ("metric_result", "metric_result_field", "metric_target_error"),
 }
 _AXES = ("x", "y", "z")
 
@@ -185,7 +187,8 @@ class MeshTaskPanel:
             seed=values["Seed"])
         if values["Algorithm"] == "Anisotropic":
             mesh_object.metric_from(self.obj.Label, values["MetricSource"], values["MetricSizes"],
-                                    values["MetricFile"], values["MetricResult"])
+                                    values["MetricFile"], values["MetricResult"], values["MetricTargetError"],
+                                    values["MetricResultField"], self.obj.MetricGradation)
 
     # -- the anisotropic mode --------------------------------------------------------------
     def fill_results(self):

@@ -310,6 +310,11 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     source.setCurrentIndex(source.findText("CalculiX result"))
     results = panel.findChild(QtGui.QComboBox, "metric_result")
     results.setCurrentIndex(results.findData(result.Name))
+    driver.check("anisotropic: a result metric shows its field and target error",
+                 panel.findChild(QtGui.QComboBox, "metric_result_field").isVisible()
+                 and panel.findChild(QtGui.QDoubleSpinBox, "metric_target_error").isVisible()
+                 and not panel.findChild(QtGui.QWidget, "metric_size_x").isVisible(),
+                 [panel.findChild(QtGui.QComboBox, "metric_result_field").currentText()])
     task_button(window, Buttons.Apply).click()
     driver.wait_until(lambda: status(panel).startswith(FINISHED), 10, "the refusal")
     log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
