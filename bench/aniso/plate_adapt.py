@@ -3,7 +3,7 @@ computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anis
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
     /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 4]
-        [--error 0.05] [--cycles 2] [--out bench/aniso/results]
+        [--error 0.05] [--cycles 2] [--out bench/aniso/results] [--reference-from FILE.json]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
 The face x = 0 is held in x only and two of its corners in y and z (no rigid motion, no clamping
@@ -119,14 +119,18 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--iso", default="8,6,4,3,2", help="isotropic max sizes (mm)")
     parser.add_argument("--reference", type=float, default=1.5, help="finest isotropic max size (mm)")
+    parser.add_argument("--reference-from", help="a plate_adapt.json whose reference to reuse (skips its run)")
     parser.add_argument("--adapt", type=float, default=4.0, help="max size of the adaptation (mm); 0: none")
     parser.add_argument("--error", type=float, default=0.05, help="relative interpolation error")
     parser.add_argument("--cycles", type=int, default=2)
     parser.add_argument("--out", default=str(HERE / "results"))
     arguments = parser.parse_args()
 
-    rows = [isotropic_run(float(size)) for size in arguments.iso.split(",")]
-    reference = isotropic_run(arguments.reference)
+    rows = [isotropic_run(float(size)) for size in arguments.iso.split(",") if size]
+    if arguments.reference_from:
+        reference = json.loads(Path(arguments.reference_from).read_text())["reference"]
+    else:
+        reference = isotropic_run(arguments.reference)
     if arguments.adapt > 0:
         rows += adapted_runs(arguments.adapt, arguments.error, arguments.cycles)
     for entry in rows + [reference]:
