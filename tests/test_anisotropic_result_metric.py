@@ -98,13 +98,22 @@ def test_the_loop_meshes_solves_derives_remeshes_and_solves_again(tmp_path):
     try:
         beam, analysis = beam_analysis(doc)
         steps = adapt_to_result(doc, analysis, beam, MAX_SIZE, cycles=1, relative_error=0.05,
-                                field="displacement", working_dir=str(tmp_path))
+                                working_dir=str(tmp_path))
         isotropic, adapted = steps
         assert isotropic.mesh.Algorithm == "Interleaved" and adapted.mesh.Algorithm == "Anisotropic"
         assert adapted.mesh.MetricResult == isotropic.result
         assert [m for m in analysis.Group if m.isDerivedFrom("Fem::FemMeshObject")] == [adapted.mesh]
         for step in steps:  # each result was solved on its own mesh
             assert step.result.Mesh.FemMesh.NodeCount == step.mesh.FemMesh.NodeCount == step.nodes
+        # The adapted mesh gathers its nodes where the stress curves, at the fixed end; the
+        # isotropic one spreads them evenly.
+        def nodes_near_fixed_and_free_end(step):
+            x = np.array([node.x for node in step.mesh.FemMesh.Nodes.values()])
+            return (x < 5).sum(), (x > 15).sum()
+        iso_fixed, iso_free = nodes_near_fixed_and_free_end(isotropic)
+        adapted_fixed, adapted_free = nodes_near_fixed_and_free_end(adapted)
+        assert 0.5 < iso_fixed / iso_free < 2 and adapted_fixed > 2 * adapted_free, (
+            iso_fixed, iso_free, adapted_fixed, adapted_free)
         # Both are valid FE models of the same beam: the tip deflection agrees.
         assert adapted.peak_displacement == pytest.approx(isotropic.peak_displacement, rel=0.05)
     finally:
