@@ -10,13 +10,18 @@
 namespace fcm {
 namespace {
 
-// The raised target and its budget: a fifth of the tries per vertex, and at most one try per
-// two vertices of the triangulation in all. Unbounded, the 30-degree wedge at 157k tets spent
-// 89k tries (most of its run) on cells it cannot lift; the bracket at max-size 3 needs ~2.4k
-// tries (8.3k vertices) to lift all of its cells to 20 degrees.
+// The raised target and its budget: a fifth of the tries per vertex, six rounds, and at most five
+// tries per vertex of the triangulation in all. Unbounded, the 30-degree wedge at 157k tets spent
+// 89k tries (most of its run) on cells it cannot lift. At one try per two vertices the torus
+// (10k tets) kept 830 cells under 20 degrees; at five per vertex, with the descent steps, 86.
 constexpr double kRaisedTarget = 20;
 constexpr int kRaisedTriesDivisor = 5;
-constexpr long kVerticesPerRaisedTry = 2;
+constexpr int kRaisedRounds = 6;
+constexpr long kRaisedTriesPerVertex = 5;
+// The first tries of a vertex step down the gradient of its star's shortfall, with steps halving
+// from this fraction of its shortest edge; the random tries follow.
+constexpr int kDescentTries = 4;
+constexpr double kFirstDescentStep = 0.3;
 
 // Uniform in [0, 1) from the raw 32-bit output, identical on every platform.
 double uniform(std::mt19937& rng) { return rng() / 4294967296.0; }
@@ -43,6 +48,36 @@ std::pair<double, double> star_measures(const RegularTriangulation& tr, VertexHa
         shortest2 = std::min(shortest2, CGAL::squared_distance(position(v), position(c->vertex(k))));
   }
   return {worst, std::sqrt(shortest2)};
+}
+
+// Sum over v's mesh cells of (target - smallest dihedral)^2 for the cells under target, with v
+// at p and the connectivity as it is.
+double shortfall(const std::vector<CellHandle>& star, VertexHandle v, const Point& p, double target) {
+  double sum = 0;
+  for (CellHandle c : star) {
+    Point q[4];
+    for (int k = 0; k < 4; ++k) q[k] = c->vertex(k) == v ? p : position(c->vertex(k));
+    double gap = target - dihedral_range(q[0], q[1], q[2], q[3]).first;
+    if (gap > 0) sum += gap * gap;
+  }
+  return sum;
+}
+
+// Unit direction that lowers v's shortfall fastest (forward differences with step h), or the
+// null vector when the shortfall is flat there. Random steps waste most tries on a sliver whose
+// fourth vertex must leave the plane of the other three in one particular direction.
+Vector descent_direction(const RegularTriangulation& tr, VertexHandle v, double target, double h) {
+  thread_local std::vector<CellHandle> star;
+  star.clear();
+  tr.incident_cells(v, std::back_inserter(star));
+  star.erase(std::remove_if(star.begin(), star.end(), [&](CellHandle c) { return tr.is_infinite(c) || !is_mesh_cell(c); }),
+             star.end());
+  const Point p = position(v);
+  const double f = shortfall(star, v, p, target);
+  Vector gradient(shortfall(star, v, p + Vector(h, 0, 0), target) - f, shortfall(star, v, p + Vector(0, h, 0), target) - f,
+                  shortfall(star, v, p + Vector(0, 0, h), target) - f);
+  double n2 = gradient.squared_length();
+  return n2 > 0 ? -gradient / std::sqrt(n2) : CGAL::NULL_VECTOR;
 }
 
 }  // namespace
@@ -82,9 +117,13 @@ void perturb_rounds(const RegularTriangulation& tr, VertexRelocation& relocation
       for (int t = 0; t < max_tries_per_vertex; ++t) {
         auto [worst, shortest] = star_measures(tr, v);
         if (worst >= relocation.sliver_bound()) break;
-        // Step sizes from 2 % to 30 % of the shortest edge, growing with the tries.
-        double amplitude = shortest * (0.02 + 0.28 * (t + 1) / max_tries_per_vertex);
-        Point target = relocation.project(v, position(v) + amplitude * random_direction(rng));
+        Vector step = CGAL::NULL_VECTOR;
+        if (t < kDescentTries)
+          step = shortest * kFirstDescentStep / (1 << t) *
+                 descent_direction(tr, v, relocation.sliver_bound(), 1e-4 * shortest);
+        if (step == CGAL::NULL_VECTOR)  // random step sizes from 2 % to 30 % of the shortest edge, growing with the tries
+          step = shortest * (0.02 + 0.28 * (t + 1) / max_tries_per_vertex) * random_direction(rng);
+        Point target = relocation.project(v, position(v) + step);
         ++report.tries;
         auto [after, kept] = relocation.move(v, target, MoveRule::fewer_slivers);
         v = after;
@@ -108,10 +147,14 @@ PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& rel
   // the first phase pushed under it.
   const double bound = relocation.sliver_bound();
   if (kRaisedTarget > bound) {
+    // A move here may trade slivers but never pushes a cell under the bound: the second phase
+    // might not lift it back (the torus kept one at 11 degrees).
     relocation.set_sliver_bound(kRaisedTarget);
-    long budget = static_cast<long>(tr.number_of_vertices()) / kVerticesPerRaisedTry;
-    perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), rounds, budget, report);
+    relocation.set_quality_floor(bound);
+    long budget = static_cast<long>(tr.number_of_vertices()) * kRaisedTriesPerVertex;
+    perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), kRaisedRounds, budget, report);
     relocation.set_sliver_bound(bound);
+    relocation.set_quality_floor(0);
   }
   perturb_rounds(tr, relocation, rng, max_tries_per_vertex, rounds, std::numeric_limits<long>::max(), report);
   return report;

@@ -89,6 +89,7 @@ bool VertexRelocation::acceptable(VertexHandle v, VertexDimension dimension, Mov
   RegionQuality after;
   if (!conforming(v, dimension, after) || after.bad > before.bad) return false;
   if (rule == MoveRule::no_new_sliver) return !(after.min_dihedral < sliver_bound_ && after.min_dihedral < before.min_dihedral);
+  if (after.min_dihedral < std::min(before.min_dihedral, quality_floor_)) return false;
   return after.slivers < before.slivers ||
          (after.slivers == before.slivers && after.slivers > 0 && after.min_dihedral > before.min_dihedral);
 }

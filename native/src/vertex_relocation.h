@@ -47,6 +47,9 @@ class VertexRelocation {
   long rejected() const { return rejected_; }
   double sliver_bound() const { return sliver_bound_; }
   void set_sliver_bound(double degrees) { sliver_bound_ = degrees; }
+  // fewer_slivers also rejects a move whose worst changed cell ends under both its worst before
+  // and this floor (0: no floor, slivers may be traded freely).
+  void set_quality_floor(double degrees) { quality_floor_ = degrees; }
 
  private:
   void add_old_cell(CellHandle c, RegionQuality& q);
@@ -60,6 +63,7 @@ class VertexRelocation {
   RestrictedDelaunay& rd_;
   Criteria criteria_;
   double sliver_bound_;
+  double quality_floor_ = 0;
   std::vector<CellHandle> star_, conflicts_, fresh_;
   std::vector<std::pair<CellHandle, std::uint64_t>> changed_;
   std::vector<std::pair<VertexHandle, bool>> locks_;  // of the star's vertices before a move
