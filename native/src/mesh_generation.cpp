@@ -1,5 +1,6 @@
 // The pipeline: validate the PSC, build the AABB domain, protect creases, initialize, refine,
 // extract. Each stage is timed for STATS.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -19,6 +20,9 @@
 #include "volume_extraction.h"
 
 namespace fcm {
+namespace {
+constexpr int kSliverRefinementRounds = 3;
+}  // namespace
 
 void Statistics::set(const std::string& name, double value) {
   for (auto& entry : entries_)
@@ -163,10 +167,26 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
     optimize(parameters.nodt_iterations);
   }
   PerturbationReport perturbation;
+  long sliver_refinements = 0;
   long slivers_before = count_slivers(rd.triangulation(), parameters.sliver_bound);
   if (parameters.mode != MeshMode::refine && result.status == MeshStatus::success) {
     progress("perturb", 0, slivers_before, "sliver perturbation");
     perturbation = perturb_slivers(rd, relocation, parameters.seed, parameters.perturbation_tries);
+    // Paper 2.6's fallback for the cells perturbation cannot lift: refine them, then perturb the
+    // new neighbourhoods, on one try per vertex (the step capacitor's crease slivers, which
+    // neither refinement nor perturbation lifts, would otherwise cost each round a full
+    // perturbation). Bounded rounds, so the loop terminates even where refinement only moves
+    // the slivers around.
+    const double target = std::max(kRaisedSliverTarget, parameters.sliver_bound);
+    for (int round = 0; round < kSliverRefinementRounds && result.status == MeshStatus::success; ++round) {
+      if (count_slivers(rd.triangulation(), target) == 0) break;
+      long refined = 0;
+      result.status = refinement.refine_slivers(target, refined);
+      sliver_refinements += refined;
+      if (refined == 0) break;
+      perturbation += perturb_slivers(rd, relocation, parameters.seed + round + 1, parameters.perturbation_tries,
+                                      static_cast<long>(rd.number_of_vertices()));
+    }
   }
   lap("optimize");
   stats.set("time_optimize", stats.entries().back().second + time_optimize);
@@ -177,6 +197,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   stats.set("perturbation_vertices", static_cast<double>(perturbation.vertices));
   stats.set("perturbation_moves", static_cast<double>(perturbation.moves));
   stats.set("perturbation_tries", static_cast<double>(perturbation.tries));
+  stats.set("sliver_refinements", static_cast<double>(sliver_refinements));
   stats.set("slivers_after_perturbation", static_cast<double>(count_slivers(rd.triangulation(), parameters.sliver_bound)));
   refinement.add_statistics(stats);
   stats.set("protecting_balls", static_cast<double>(protection.balls().size()));

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "initialization.h"
+#include "tet_quality.h"
 
 namespace fcm {
 namespace {
@@ -87,6 +88,43 @@ bool Refinement::reprotect(const std::vector<int>& changed_balls) {
   return true;
 }
 
+bool Refinement::apply(const SteinerPoint& steiner) {
+  switch (steiner.action) {
+    case SteinerAction::insert:
+      return insert(steiner);
+    case SteinerAction::refine_protection:
+      if (reprotect(protection_.refine_around(steiner.ball))) return true;
+      ++skipped_protection_guard_;
+      return false;
+    case SteinerAction::skip:
+      ++skipped_guard_;
+      return false;
+  }
+  return false;
+}
+
+MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
+  const long start = insertions_ + protection_refinements_;
+  std::vector<std::pair<std::uint64_t, CellHandle>> slivers;  // in id order, not memory order
+  const RegularTriangulation& tr = rd_.triangulation();
+  for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
+    if (is_mesh_cell(c) && dihedral_range(c).first < bound) slivers.emplace_back(c->info().id, c);
+  std::sort(slivers.begin(), slivers.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  fresh_.clear();
+  for (auto [id, c] : slivers) {
+    if (c->info().id != id) continue;  // destroyed by an earlier point
+    if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
+      ++skipped_guard_;
+      continue;
+    }
+    apply(cell_steiner_point(rd_, criteria_, c));
+  }
+  long cleanup = 0;
+  MeshStatus status = run(0, cleanup);
+  inserted = insertions_ + protection_refinements_ - start;
+  return status;
+}
+
 void Refinement::process(const Task& task) {
   CellHandle c = task.cell;
   SteinerPoint steiner;
@@ -99,19 +137,7 @@ void Refinement::process(const Task& task) {
     if (!c->info().inside || !assess_cell(rd_, criteria_, c).bad()) return;
     steiner = cell_steiner_point(rd_, criteria_, c);
   }
-  bool changed = false;
-  switch (steiner.action) {
-    case SteinerAction::insert:
-      changed = insert(steiner);
-      break;
-    case SteinerAction::refine_protection:
-      changed = reprotect(protection_.refine_around(steiner.ball));
-      if (!changed) ++skipped_protection_guard_;
-      break;
-    case SteinerAction::skip:
-      ++skipped_guard_;
-      break;
-  }
+  bool changed = apply(steiner);
   // A redirected point (encroached facet, protection) may leave the element in place: requeue it.
   if (changed && c->info().id == task.cell_id) {
     if (task.facet >= 0)

@@ -28,6 +28,11 @@ class Refinement {
   // the bad facets (worst first), then from the bad cells (multiple choice), inserted at once.
   // inserted == 0 means nothing is left to refine. The paper optimises after each such batch.
   MeshStatus run_independent_set(long& inserted);
+  // The fallback of paper 2.6 for the slivers perturbation left: the Steiner point of every mesh
+  // cell whose smallest dihedral angle is under `bound` (its orthocenter, or the surface point of
+  // the facet it encroaches), each cell once, then refinement until no element is bad. `inserted`
+  // receives the points (and protection changes) it made.
+  MeshStatus refine_slivers(double bound, long& inserted);
   // Forget the queues and assess every element again (after vertices moved).
   void reset_queues();
   void add_statistics(Statistics& statistics) const;
@@ -53,6 +58,7 @@ class Refinement {
   void consider_facet(CellHandle c, int i);
   void consider_cell(CellHandle c);
   void process(const Task& task);
+  bool apply(const SteinerPoint& steiner);  // inserts or reprotects; true if the mesh changed
   long insert_independent_set();  // returns how many points (or protection changes) it made
   void repair_all_crease_edges();
   // Adds a Steiner point to the independent set (or refines the protection at once).

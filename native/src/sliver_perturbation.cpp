@@ -14,10 +14,10 @@ namespace {
 // tries per vertex of the triangulation in all. Unbounded, the 30-degree wedge at 157k tets spent
 // 89k tries (most of its run) on cells it cannot lift. At one try per two vertices the torus
 // (10k tets) kept 830 cells under 20 degrees; at five per vertex, with the descent steps, 86.
-constexpr double kRaisedTarget = 20;
 constexpr int kRaisedTriesDivisor = 5;
 constexpr int kRaisedRounds = 6;
 constexpr long kRaisedTriesPerVertex = 5;
+constexpr int kBoundRounds = 3;  // rounds towards the bound itself
 // The first tries of a vertex step down the gradient of its star's shortfall, with steps halving
 // from this fraction of its shortest edge; the random tries follow.
 constexpr int kDescentTries = 4;
@@ -138,7 +138,7 @@ void perturb_rounds(const RegularTriangulation& tr, VertexRelocation& relocation
 }  // namespace
 
 PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& relocation, std::uint32_t seed,
-                                   int max_tries_per_vertex, int rounds) {
+                                   int max_tries_per_vertex, long max_tries) {
   const RegularTriangulation& tr = rd.triangulation();
   std::mt19937 rng(seed);
   PerturbationReport report;
@@ -146,17 +146,17 @@ PerturbationReport perturb_slivers(RestrictedDelaunay& rd, VertexRelocation& rel
   // of these cells are acceptable already; then the bound itself, which also repairs any cell
   // the first phase pushed under it.
   const double bound = relocation.sliver_bound();
-  if (kRaisedTarget > bound) {
+  if (kRaisedSliverTarget > bound) {
     // A move here may trade slivers but never pushes a cell under the bound: the second phase
     // might not lift it back (the torus kept one at 11 degrees).
-    relocation.set_sliver_bound(kRaisedTarget);
+    relocation.set_sliver_bound(kRaisedSliverTarget);
     relocation.set_quality_floor(bound);
-    long budget = static_cast<long>(tr.number_of_vertices()) * kRaisedTriesPerVertex;
+    long budget = std::min(max_tries, static_cast<long>(tr.number_of_vertices()) * kRaisedTriesPerVertex);
     perturb_rounds(tr, relocation, rng, std::max(1, max_tries_per_vertex / kRaisedTriesDivisor), kRaisedRounds, budget, report);
     relocation.set_sliver_bound(bound);
     relocation.set_quality_floor(0);
   }
-  perturb_rounds(tr, relocation, rng, max_tries_per_vertex, rounds, std::numeric_limits<long>::max(), report);
+  perturb_rounds(tr, relocation, rng, max_tries_per_vertex, kBoundRounds, max_tries, report);
   return report;
 }
 
