@@ -20,16 +20,16 @@ fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
 fcm_check(mesh_wedge wedge --args "--max-size 2")
 fcm_check(mesh_plate plate --args "--max-size 2")
-# Modes (paper's comparison) and the quality the optimisation must reach.
+# Modes (paper's comparison) and the quality the optimisation must reach (issue 3: 20 degrees).
 fcm_check(mode_refine cube --args "--max-size 2 --mode refine" --expect-stat "batches=1" --expect-stat "nodt_moves=0")
 fcm_check(mode_refine_then_optimize cylinder --args "--max-size 2 --mode refine-then-optimize"
           --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=10")
 fcm_check(quality_cylinder cylinder --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "tet10_inverted=0"
-          --expect-stat "min_dihedral>=14")
-fcm_check(quality_wedge30 wedge --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=14")
-fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps=0")
+          --expect-stat "min_dihedral>=20")
+fcm_check(quality_wedge30 wedge --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=20")
+fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=20")
 fcm_check(mode_independent_sets cylinder --args "--max-size 2 --batches independent-sets"
-          --expect-stat "boundary_caps=0" --expect-stat "independent_sets>=2" --expect-stat "min_dihedral>=14")
+          --expect-stat "boundary_caps=0" --expect-stat "independent_sets>=2" --expect-stat "min_dihedral>=20")
 fcm_check(bad_batches cube --args "--max-size 2 --batches all" --expect-exit 3 --expect-message "batches expects")
 fcm_check(deterministic_seed cube --args "--max-size 2 --seed 7" --expect-stat "tets_dihedral_under_5=0")
 fcm_check(bad_mode cube --args "--max-size 2 --mode fast" --expect-exit 3 --expect-message "mode expects")
