@@ -110,7 +110,6 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
     if (is_mesh_cell(c) && dihedral_range(c).first < bound) slivers.emplace_back(c->info().id, c);
   std::sort(slivers.begin(), slivers.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  fresh_.clear();
   for (auto [id, c] : slivers) {
     if (c->info().id != id) continue;  // destroyed by an earlier point
     if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
