@@ -19,6 +19,7 @@ add_executable(fcm-aniso
   src/pick_valid.cpp
   src/refinement.cpp
   src/merged_mesh.cpp
+  src/cavity_fill.cpp
 )
 target_compile_definitions(fcm-aniso PRIVATE FCM_ANISO_VERSION="${PROJECT_VERSION}"
                            CGAL_DISABLE_ROUNDING_MATH_CHECK)

@@ -1,5 +1,7 @@
 #include "merged_mesh.h"
 
+#include "cavity_fill.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -62,6 +64,7 @@ std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& stati
 fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
   const Domain& domain = stars.domain();
   std::vector<TetKey> cells = cells_to_output(stars, statistics);
+  fill_cavities(stars, cells, statistics);
   std::vector<int> new_id(stars.size(), -1);
   fcm::MeditMesh mesh;
   auto id_of = [&](int site) {

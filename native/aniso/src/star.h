@@ -14,8 +14,10 @@ namespace aniso {
 
 using TetKey = std::array<int, 4>;  // sorted vertex ids
 
-struct TetKeyHash {
-  std::size_t operator()(const TetKey& k) const {
+// FNV-1a over the ids of a sorted cell or face key.
+struct IdArrayHash {
+  template <std::size_t N>
+  std::size_t operator()(const std::array<int, N>& k) const {
     std::size_t h = 1469598103934665603ull;
     for (int v : k) h = (h ^ std::size_t(unsigned(v))) * 1099511628211ull;
     return h;

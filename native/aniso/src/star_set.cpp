@@ -157,7 +157,7 @@ Star StarSet::star_from_neighbourhood(int center, double radius) const {
 
 void StarSet::replace_star(int center, Star star, std::vector<TetKey>& changed) {
   Star& old = stars_[std::size_t(center)];
-  std::unordered_set<TetKey, TetKeyHash> kept;
+  std::unordered_set<TetKey, IdArrayHash> kept;
   for (const StarCell& cell : star.cells)
     if (cell.in_domain) kept.insert(cell.key);
   for (const StarCell& cell : old.cells) {
@@ -169,7 +169,7 @@ void StarSet::replace_star(int center, Star star, std::vector<TetKey>& changed) 
     changed.push_back(cell.key);
     if (list.empty()) owners_.erase(it);
   }
-  std::unordered_set<TetKey, TetKeyHash> before;
+  std::unordered_set<TetKey, IdArrayHash> before;
   for (const StarCell& cell : old.cells)
     if (cell.in_domain) before.insert(cell.key);
   for (const StarCell& cell : star.cells) {

@@ -83,7 +83,7 @@ class StarSet {
   std::vector<Site> sites_;
   std::vector<Star> stars_;
   PointGrid grid_;
-  std::unordered_map<TetKey, std::vector<int>, TetKeyHash> owners_;
+  std::unordered_map<TetKey, std::vector<int>, IdArrayHash> owners_;
 };
 
 }  // namespace aniso

@@ -1,0 +1,233 @@
+#include "cavity_fill.h"
+
+#include "delaunay_types.h"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace aniso {
+
+namespace {
+
+using Face = std::array<int, 3>;  // sorted site ids
+
+
+constexpr int kGrowthRounds = 3;         // layers of cells a stubborn cavity may take in
+constexpr std::size_t kMetricsTried = 12;  // vertex metrics tried per cavity
+constexpr double kSurfaceTolerance = 0.05;  // x longest edge: centroid distance to a patch
+
+Face face_of(int a, int b, int c) {
+  Face f{a, b, c};
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+// The four faces of a cell, each with the vertex opposite to it.
+std::array<std::pair<Face, int>, 4> faces_of(const TetKey& k) {
+  return {{{face_of(k[1], k[2], k[3]), k[0]}, {face_of(k[0], k[2], k[3]), k[1]},
+           {face_of(k[0], k[1], k[3]), k[2]}, {face_of(k[0], k[1], k[2]), k[3]}}};
+}
+
+double orientation(const StarSet& stars, const Face& f, int apex) {
+  const Vec3& a = stars.site(f[0]).point;
+  return (stars.site(f[1]).point - a).cross(stars.site(f[2]).point - a).dot(stars.site(apex).point - a);
+}
+
+using Incidence = std::unordered_map<Face, std::vector<int>, IdArrayHash>;  // face -> apexes
+
+Incidence incidence_of(const std::vector<TetKey>& cells) {
+  Incidence faces;
+  faces.reserve(cells.size() * 3);
+  for (const TetKey& k : cells)
+    for (const auto& [face, apex] : faces_of(k)) faces[face].push_back(apex);
+  return faces;
+}
+
+struct Hole {
+  Face face;
+  int apex;  // the vertex of the one cell holding it (the cavity lies on the other side)
+};
+
+// Hole faces grouped into cavities: two holes sharing an edge bound the same cavity.
+std::vector<std::vector<Hole>> cavities_of(const std::vector<Hole>& holes) {
+  std::vector<int> parent(holes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::unordered_map<long long, int> first_with_edge;
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    const Face& f = holes[h].face;
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j) {
+        long long edge = (long long)f[i] << 32 | unsigned(f[j]);
+        auto [it, fresh] = first_with_edge.emplace(edge, int(h));
+        if (!fresh) parent[root(int(h))] = root(it->second);
+      }
+  }
+  std::unordered_map<int, std::size_t> cavity_of_root;  // in order of first hole: deterministic
+  std::vector<std::vector<Hole>> cavities;
+  for (std::size_t h = 0; h < holes.size(); ++h) {
+    auto [it, fresh] = cavity_of_root.emplace(root(int(h)), cavities.size());
+    if (fresh) cavities.emplace_back();
+    cavities[it->second].push_back(holes[h]);
+  }
+  return cavities;
+}
+
+// The Delaunay cells (in metric m) of the cavity's vertices that close it; empty if they do not.
+std::vector<TetKey> closing_cells(const StarSet& stars, const std::vector<Hole>& cavity,
+                                  const std::vector<int>& vertices, const Metric& m,
+                                  const Incidence& existing) {
+  using Delaunay = IdDelaunay;
+  std::vector<std::pair<Kernel::Point_3, int>> stretched;
+  for (int id : vertices) {
+    Vec3 q = m.stretched(stars.site(id).point);
+    stretched.emplace_back(Kernel::Point_3(q.x(), q.y(), q.z()), id);
+  }
+  Delaunay dt(stretched.begin(), stretched.end());
+  if (dt.dimension() < 3) return {};
+  std::unordered_map<int, Delaunay::Vertex_handle> handle;
+  for (auto v : dt.finite_vertex_handles()) handle[v->info()] = v;
+
+  std::unordered_set<Face, IdArrayHash> hole_faces;
+  for (const Hole& h : cavity) hole_faces.insert(h.face);
+  std::vector<Delaunay::Cell_handle> stack;
+  for (const Hole& h : cavity) {
+    Delaunay::Cell_handle c;
+    int i, j, k;
+    if (!dt.is_facet(handle[h.face[0]], handle[h.face[1]], handle[h.face[2]], c, i, j, k)) return {};
+    auto other = c->vertex(6 - i - j - k);
+    bool c_is_inner = !dt.is_infinite(other) &&
+                      (orientation(stars, h.face, other->info()) > 0) != (orientation(stars, h.face, h.apex) > 0);
+    stack.push_back(c_is_inner ? c : c->neighbor(6 - i - j - k));
+  }
+  std::unordered_set<Delaunay::Cell_handle> inside;
+  const std::size_t cap = 50 * cavity.size() + 50;
+  while (!stack.empty()) {
+    auto c = stack.back();
+    stack.pop_back();
+    if (inside.count(c)) continue;
+    if (dt.is_infinite(c) || inside.size() > cap) return {};  // leaks out of the cavity
+    int ids[4];
+    Vec3 centroid = Vec3::Zero();
+    for (int i = 0; i < 4; ++i) {
+      ids[i] = c->vertex(i)->info();
+      centroid += 0.25 * stars.site(ids[i]).point;
+    }
+    if (!stars.domain().inside(centroid)) return {};
+    inside.insert(c);
+    for (int i = 0; i < 4; ++i) {
+      Face f = face_of(ids[(i + 1) % 4], ids[(i + 2) % 4], ids[(i + 3) % 4]);
+      if (hole_faces.count(f) || on_surface(stars, f[0], f[1], f[2])) continue;
+      stack.push_back(c->neighbor(i));
+    }
+  }
+  // Every face of the new cells: a hole face (once), an inner face of the fill (twice, and not
+  // a face of the existing mesh), or a surface face no existing cell holds.
+  std::unordered_map<Face, int, IdArrayHash> uses;
+  std::vector<TetKey> cells;
+  for (auto c : inside) {
+    TetKey key = make_key(c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info());
+    cells.push_back(key);
+    for (const auto& [face, apex] : faces_of(key)) ++uses[face];
+  }
+  std::size_t holes_used = 0;
+  for (const auto& [face, count] : uses) {
+    if (hole_faces.count(face)) {
+      if (count != 1) return {};
+      ++holes_used;
+    } else if (existing.count(face) || (count == 1 && !on_surface(stars, face[0], face[1], face[2]))) {
+      return {};
+    }
+  }
+  if (holes_used != hole_faces.size()) return {};
+  return cells;
+}
+
+// Mean-ratio quality of a cell, the worst over its vertices' metrics.
+double quality_in_own_metrics(const StarSet& stars, const TetKey& k) {
+  Vec3 p[4];
+  for (int i = 0; i < 4; ++i) p[i] = stars.site(k[i]).point;
+  double worst = 1e300;
+  for (int v : k) worst = std::min(worst, shape_in_metric(p, stars.site(v).metric).mean_ratio);
+  return worst;
+}
+
+std::vector<TetKey> fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence& existing) {
+  std::vector<int> vertices;
+  for (const Hole& h : cavity) vertices.insert(vertices.end(), h.face.begin(), h.face.end());
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  if (vertices.size() < 4) return {};
+  // Of the metrics that close the cavity, the one whose worst cell is best.
+  std::vector<TetKey> best;
+  double best_quality = -1;
+  for (std::size_t i = 0; i < std::min(vertices.size(), kMetricsTried); ++i) {
+    auto cells = closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing);
+    if (cells.empty()) continue;
+    double worst = 1e300;
+    for (const TetKey& k : cells) worst = std::min(worst, quality_in_own_metrics(stars, k));
+    if (worst > best_quality) {
+      best_quality = worst;
+      best = std::move(cells);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+bool on_surface(const StarSet& stars, int a, int b, int c) {
+  const Site& p = stars.site(a);
+  const Site& q = stars.site(b);
+  const Site& r = stars.site(c);
+  if (p.kind == SiteKind::interior || q.kind == SiteKind::interior || r.kind == SiteKind::interior) return false;
+  double longest = std::max({(p.point - q.point).norm(), (q.point - r.point).norm(), (r.point - p.point).norm()});
+  Vec3 centroid = (p.point + q.point + r.point) / 3.0;
+  return stars.domain().nearest_on_patches(centroid).distance <= kSurfaceTolerance * longest;
+}
+
+void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statistics& statistics) {
+  long filled = 0, added = 0, removed = 0;
+  std::size_t unfilled = 0, holes_before = 0;
+  for (int round = 0; round <= kGrowthRounds; ++round) {
+    Incidence faces = incidence_of(cells);
+    std::vector<Hole> holes;
+    for (const auto& [face, apexes] : faces)
+      if (apexes.size() == 1 && !on_surface(stars, face[0], face[1], face[2])) holes.push_back({face, apexes[0]});
+    std::sort(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.face < b.face; });
+    if (round == 0) holes_before = holes.size();
+    std::vector<TetKey> new_cells;
+    std::unordered_set<TetKey, IdArrayHash> to_remove;
+    unfilled = 0;
+    for (const auto& cavity : cavities_of(holes)) {
+      auto fill_cells = fill(stars, cavity, faces);
+      if (!fill_cells.empty()) {
+        ++filled;
+        new_cells.insert(new_cells.end(), fill_cells.begin(), fill_cells.end());
+        continue;
+      }
+      ++unfilled;
+      if (round < kGrowthRounds)  // grow: the cells holding its hole faces join the cavity
+        for (const Hole& h : cavity) to_remove.insert(make_key(h.face[0], h.face[1], h.face[2], h.apex));
+    }
+    added += long(new_cells.size());
+    removed += long(to_remove.size());
+    cells.erase(std::remove_if(cells.begin(), cells.end(), [&](const TetKey& k) { return to_remove.count(k) > 0; }),
+                cells.end());
+    cells.insert(cells.end(), new_cells.begin(), new_cells.end());
+    if (unfilled == 0) break;
+  }
+  std::sort(cells.begin(), cells.end());
+  statistics.set("hole_faces_before_fill", double(holes_before));
+  statistics.set("cavities_filled", double(filled));
+  statistics.set("cavities_unfilled", double(unfilled));
+  statistics.set("cavity_cells_added", double(added));
+  statistics.set("cavity_cells_removed", double(removed));
+}
+
+}  // namespace aniso

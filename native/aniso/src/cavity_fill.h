@@ -1,0 +1,25 @@
+#pragma once
+// The conforming fallback of the merge: when stars still disagree at termination, the cells taken
+// from them leave cavities (faces held by one cell that are not on the domain's surface). Each
+// cavity is filled with the Delaunay cells of its own vertices, in the metric of one of them,
+// when those cells close it exactly: every hole face taken once, every new inner face twice,
+// every other new face on the surface, nothing else touched. A cavity that no metric closes is
+// grown by the cells around it (up to a few layers) and tried again; what is still open after
+// that stays open and is counted (STATS cavities_unfilled, boundary_triangles_off_surface).
+#include <vector>
+
+#include "fcm/mesher.h"
+#include "star.h"
+#include "star_set.h"
+
+namespace aniso {
+
+// True when the face (a, b, c) of site ids lies on the domain's surface (its vertices are
+// boundary sites and its centroid is on a patch, to a small fraction of its size).
+bool on_surface(const StarSet& stars, int a, int b, int c);
+
+// Fills the cavities left by `cells` (sorted keys, a face-to-face complex); returns the cells
+// removed and added through `cells`, and counts in `statistics`.
+void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statistics& statistics);
+
+}  // namespace aniso
