@@ -16,6 +16,7 @@ using Face = std::array<int, 3>;  // sorted site ids
 
 constexpr int kGrowthRounds = 3;         // layers of cells a stubborn cavity may take in
 constexpr std::size_t kMetricsTried = 12;  // vertex metrics tried per cavity
+constexpr double kFillQuality = 0.2;    // a worse fill is taken in the last round only
 constexpr double kSurfaceTolerance = 0.05;  // x longest edge: centroid distance to a patch
 
 Face face_of(int a, int b, int c) {
@@ -157,24 +158,25 @@ double quality_in_own_metrics(const StarSet& stars, const TetKey& k) {
   return worst;
 }
 
-std::vector<TetKey> fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence& existing) {
+struct Fill {
+  std::vector<TetKey> cells;  // empty: no metric closes the cavity
+  double worst_quality = -1;
+};
+
+Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence& existing) {
   std::vector<int> vertices;
   for (const Hole& h : cavity) vertices.insert(vertices.end(), h.face.begin(), h.face.end());
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-  if (vertices.size() < 4) return {};
   // Of the metrics that close the cavity, the one whose worst cell is best.
-  std::vector<TetKey> best;
-  double best_quality = -1;
+  Fill best;
+  if (vertices.size() < 4) return best;
   for (std::size_t i = 0; i < std::min(vertices.size(), kMetricsTried); ++i) {
     auto cells = closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing);
     if (cells.empty()) continue;
     double worst = 1e300;
     for (const TetKey& k : cells) worst = std::min(worst, quality_in_own_metrics(stars, k));
-    if (worst > best_quality) {
-      best_quality = worst;
-      best = std::move(cells);
-    }
+    if (worst > best.worst_quality) best = {std::move(cells), worst};
   }
   return best;
 }
@@ -205,14 +207,15 @@ void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statis
     std::unordered_set<TetKey, IdArrayHash> to_remove;
     unfilled = 0;
     for (const auto& cavity : cavities_of(holes)) {
-      auto fill_cells = fill(stars, cavity, faces);
-      if (!fill_cells.empty()) {
+      Fill f = fill(stars, cavity, faces);
+      bool last_round = round == kGrowthRounds;
+      if (!f.cells.empty() && (last_round || f.worst_quality >= kFillQuality)) {
         ++filled;
-        new_cells.insert(new_cells.end(), fill_cells.begin(), fill_cells.end());
+        new_cells.insert(new_cells.end(), f.cells.begin(), f.cells.end());
         continue;
       }
       ++unfilled;
-      if (round < kGrowthRounds)  // grow: the cells holding its hole faces join the cavity
+      if (!last_round)  // grow: the cells holding its hole faces join the cavity
         for (const Hole& h : cavity) to_remove.insert(make_key(h.face[0], h.face[1], h.face[2], h.apex));
     }
     added += long(new_cells.size());

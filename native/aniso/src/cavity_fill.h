@@ -4,7 +4,8 @@
 // cavity is filled with the Delaunay cells of its own vertices, in the metric of one of them,
 // when those cells close it exactly: every hole face taken once, every new inner face twice,
 // every other new face on the surface, nothing else touched. A cavity that no metric closes is
-// grown by the cells around it (up to a few layers) and tried again; what is still open after
+// grown by the cells around it (up to a few layers) and tried again, and so is one whose best
+// fill has a cell of mean-ratio quality under 0.2 (taken in the last round); what is open after
 // that stays open and is counted (STATS cavities_unfilled, boundary_triangles_off_surface).
 #include <vector>
 
