@@ -69,6 +69,10 @@ int PointPicker::hits(const Star& star, const Site& p, double scale) const {
 Candidate PointPicker::circumcenter(const StarCell& cell, const Metric& m) {
   Candidate c;
   if (!place(cell.center, m, cell.radius, c.site)) return c;
+  if (stars_.has_site_within(c.site.point, c.site.metric, parameters_.min_separation)) {
+    ++rejected_;
+    return c;
+  }
   c.star = stars_.tentative_star(c.site);
   c.valid = separated(c.star, c.site);
   if (!c.valid) ++rejected_;
@@ -87,6 +91,8 @@ Candidate PointPicker::pick_valid(const StarCell& cell, const Metric& m) {
     Vec3 p = cell.center + m.inverse_stretch() * (parameters_.delta * cell.radius * u);
     Candidate c;
     if (!place(p, m, cell.radius, c.site)) continue;
+    // Too close to a site: refused before its star is built (most of Pick_valid's cost).
+    if (stars_.has_site_within(c.site.point, c.site.metric, parameters_.min_separation)) continue;
     c.star = stars_.tentative_star(c.site);
     if (!separated(c.star, c.site)) continue;
     c.valid = true;

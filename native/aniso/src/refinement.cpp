@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <queue>
+#include <unordered_set>
 
 namespace aniso {
 
@@ -75,6 +76,7 @@ class Refiner {
       queue_.pop();
       const StarCell* cell = find(e.star, e.key);
       if (!cell || !cell->in_domain) continue;  // stale: the star changed since
+      if (abandoned_.count(abandoned_key(e.star, e.key))) continue;
       int rule = rule_for(e.star, *cell);
       if (rule == 0) continue;
       if (rule != e.rule) {
@@ -85,11 +87,13 @@ class Refiner {
         report.limit_reached = true;
         break;
       }
-      const Metric& m = stars_.site(e.star).metric;
+      // A copy: the look-ahead stars of Pick_valid append to the sites, which may reallocate.
+      const Metric m = stars_.site(e.star).metric;
       Candidate c = rule == 1 ? picker_.circumcenter(*cell, m) : Candidate();
       if (!c.valid) c = picker_.pick_valid(*cell, m);
       if (!c.valid) {
         ++report.abandoned;
+        abandoned_.insert(abandoned_key(e.star, e.key));
         continue;
       }
       std::vector<int> seeds(e.key.begin(), e.key.end());
@@ -110,6 +114,11 @@ class Refiner {
   const Parameters& parameters_;
   PointPicker picker_;
   std::priority_queue<Entry> queue_;
+  // (star, cell) pairs no refinement point was found for: not tried again while the cell lives
+  // (retrying after every change around it was most of the run time on a thin plate), so the
+  // attempts are bounded by the cells ever created.
+  std::unordered_set<std::array<int, 5>, IdArrayHash> abandoned_;
+  static std::array<int, 5> abandoned_key(int star, const TetKey& k) { return {star, k[0], k[1], k[2], k[3]}; }
 };
 
 }  // namespace

@@ -37,7 +37,7 @@ struct Star {
   std::vector<StarCell> cells;   // every finite cell incident to the center
   std::vector<int> link;         // the other vertices of those cells
   bool exact = true;             // false when the neighbourhood search hit its cap
-  double reach = 0;              // max over cells of d_v(v, c) + r (M_v units)
+  double reach = 0;              // max over restricted cells of d_v(v, c) + r (M_v units)
   double hull_extent = 0;        // max d_v(v, u) over hull facets (v, u, w) off the surface
 
   // True when p lies strictly inside the M_v-circumball of one of the cells.

@@ -118,12 +118,15 @@ Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
     }
     StarCell sc;
     sc.key = make_key(ids[0], ids[1], ids[2], ids[3]);
-    if (!metric_circumcenter(p, c.metric, sc.center, sc.radius)) {
-      star.exact = false;
-      continue;
-    }
+    // A flat cell: four sites of one planar patch, off their plane by rounding only (snapped
+    // sites). It has no circumball and no volume, and lies on the surface, not in the domain:
+    // it is left out of the star (its vertices stay in the link). Counting it as an inexact star
+    // grew the search to the whole part for every star on a flat face (a thin plate).
+    if (!metric_circumcenter(p, c.metric, sc.center, sc.radius)) continue;
     sc.in_domain = domain_.inside(0.25 * (p[0] + p[1] + p[2] + p[3]));
-    star.reach = std::max(star.reach, c.metric.length(sc.center - c.point) + sc.radius);
+    // Only restricted cells must be certified Delaunay: the cells out of the domain across a
+    // concave boundary (a hole) have huge circumballs and would grow the search to the whole part.
+    if (sc.in_domain) star.reach = std::max(star.reach, c.metric.length(sc.center - c.point) + sc.radius);
     star.cells.push_back(sc);
   }
   star.link.assign(link.begin(), link.end());
@@ -186,6 +189,13 @@ void StarSet::build_all_stars(const std::function<void(std::size_t)>& progress) 
     replace_star(int(v), star_from_neighbourhood(int(v), kFirstSearchRadius), changed);
     if (progress && v % 256 == 0) progress(v);
   }
+}
+
+bool StarSet::has_site_within(const Vec3& p, const Metric& m, double r) const {
+  Vec3 half = m.ball_box_half_extent(r);
+  std::vector<int> near;
+  grid_.query(p - half, p + half, near);
+  return std::any_of(near.begin(), near.end(), [&](int id) { return m.length(site(id).point - p) < r; });
 }
 
 Star StarSet::tentative_star(const Site& candidate) {

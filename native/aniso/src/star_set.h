@@ -59,6 +59,8 @@ class StarSet {
   int add_site(const Site& site);
   void build_all_stars(const std::function<void(std::size_t)>& progress);
 
+  // True when a site lies within M-distance r of p (a grid query: no star is built).
+  bool has_site_within(const Vec3& p, const Metric& m, double r) const;
   // The star a site at `site` would get, without inserting it (Pick_valid's look-ahead).
   Star tentative_star(const Site& site);
   // Stars in conflict with p, searched from `seeds` through the links of conflicting stars.
