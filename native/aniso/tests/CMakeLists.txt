@@ -15,6 +15,10 @@ aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25 --sl
             --expect-stat "metric_quality_min>=0.3")
 aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
             --expect-stat "metric_edge_share_in_range>=0.85")
+# A graded field (cube-linear's 5:1 grading in z, see check_aniso.py): the stars disagree at the
+# end (hundreds of inconsistent stars) and the merge must still close every cavity.
+aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
+            --expect-stat "cavities_unfilled=0")
 # Not yet: the cylinder (curved patch) and the L prism (reflex crease) run past 120 s (README).
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")

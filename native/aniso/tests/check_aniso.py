@@ -15,6 +15,23 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from check_mesh import det, read_medit, surface_volume  # noqa: E402
 
 
+def graded_metric_files(stem):
+    """Background grid (2 x 2 x 41 vertices over [0, 10]^3) and its .sol: sizes 2.5, 2.5 and
+    h_z = 0.25 + 0.2 |z - 5| mm, cube-linear's 5:1 grading in z (distortion about 1.2 between
+    neighbours, so the stars disagree at unit size and the merge must close the cavities)."""
+    points = [(x, y, 10.0 * k / 40) for k in range(41) for y in (0.0, 10.0) for x in (0.0, 10.0)]
+    with open(stem + ".metric.mesh", "w") as f:
+        f.write(f"MeshVersionFormatted 2\nDimension 3\nVertices\n{len(points)}\n")
+        f.writelines(f"{x} {y} {z} 0\n" for x, y, z in points)
+        f.write("End\n")
+    with open(stem + ".metric.sol", "w") as f:
+        f.write(f"MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n{len(points)}\n1 3\n")
+        for _, _, z in points:  # m11 m12 m22 m13 m23 m33
+            f.write(f"{1 / 2.5 ** 2} 0 {1 / 2.5 ** 2} 0 0 {1 / (0.25 + 0.2 * abs(z - 5)) ** 2}\n")
+        f.write("End\n")
+    return stem + ".metric.mesh", stem + ".metric.sol"
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--fcm-aniso", required=True)
@@ -24,8 +41,15 @@ def main():
     parser.add_argument("--expect-exit", type=int, default=0)
     parser.add_argument("--expect-message", default=None)
     parser.add_argument("--expect-stat", action="append", default=[], help="name=value, name>=value, name<=value")
+    parser.add_argument("--graded-metric", action="store_true",
+                        help="mesh with the graded field of graded_metric_files (cube-linear on the 10 mm cube)")
+    parser.add_argument("--allow-inconsistent-stars", action="store_true",
+                        help="stars may disagree at the end; the merged mesh must still be closed and conforming")
     a = parser.parse_args()
-    run = subprocess.run([a.fcm_aniso, a.input, a.output, *a.args.split()], capture_output=True, text=True)
+    arguments = a.args.split()
+    if a.graded_metric:
+        arguments += ["--metric-sol", *graded_metric_files(os.path.splitext(a.output)[0])]
+    run = subprocess.run([a.fcm_aniso, a.input, a.output, *arguments], capture_output=True, text=True)
     failures = []
     if run.returncode != a.expect_exit:
         failures.append(f"exit {run.returncode}, expected {a.expect_exit}: {run.stderr.strip()}")
@@ -33,7 +57,8 @@ def main():
         failures.append(f"stderr lacks {a.expect_message!r}: {run.stderr.strip()}")
     if a.expect_exit == 0 and run.returncode == 0:
         stats = next(json.loads(l[6:]) for l in run.stdout.splitlines() if l.startswith("STATS "))
-        for expectation in ["inconsistent_stars=0", "boundary_triangles_off_surface=0", *a.expect_stat]:
+        defaults = ["boundary_triangles_off_surface=0"] + ([] if a.allow_inconsistent_stars else ["inconsistent_stars=0"])
+        for expectation in [*defaults, *a.expect_stat]:
             name, op, value = re.match(r"(\w+)(>=|<=|=)(.+)", expectation).groups()
             compare = {">=": operator.ge, "<=": operator.le, "=": operator.eq}[op]
             if not compare(stats[name], float(value)):
