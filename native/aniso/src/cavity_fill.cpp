@@ -79,6 +79,26 @@ std::vector<std::vector<Hole>> cavities_of(const std::vector<Hole>& holes) {
   return cavities;
 }
 
+// Whether `cells` close the cavity bounded by `hole_faces`: each of their faces is a hole face
+// (taken once), an inner face of the fill (twice, and no face of the existing mesh), or a surface
+// face no existing cell holds.
+bool closes(const StarSet& stars, const std::unordered_set<Face, IdArrayHash>& hole_faces,
+            const std::vector<TetKey>& cells, const Incidence& existing) {
+  std::unordered_map<Face, int, IdArrayHash> uses;
+  for (const TetKey& key : cells)
+    for (const auto& [face, apex] : faces_of(key)) ++uses[face];
+  std::size_t holes_used = 0;
+  for (const auto& [face, count] : uses) {
+    if (hole_faces.count(face)) {
+      if (count != 1) return false;
+      ++holes_used;
+    } else if (existing.count(face) || count > 2 || (count == 1 && !on_surface(stars, face[0], face[1], face[2]))) {
+      return false;
+    }
+  }
+  return holes_used == hole_faces.size();
+}
+
 // The Delaunay cells (in metric m) of the cavity's vertices that close it; empty if they do not.
 std::vector<TetKey> closing_cells(const StarSet& stars, const std::vector<Hole>& cavity,
                                   const std::vector<int>& vertices, const Metric& m,
@@ -127,26 +147,27 @@ std::vector<TetKey> closing_cells(const StarSet& stars, const std::vector<Hole>&
       stack.push_back(c->neighbor(i));
     }
   }
-  // Every face of the new cells: a hole face (once), an inner face of the fill (twice, and not
-  // a face of the existing mesh), or a surface face no existing cell holds.
-  std::unordered_map<Face, int, IdArrayHash> uses;
   std::vector<TetKey> cells;
-  for (auto c : inside) {
-    TetKey key = make_key(c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info());
-    cells.push_back(key);
-    for (const auto& [face, apex] : faces_of(key)) ++uses[face];
+  for (auto c : inside)
+    cells.push_back(make_key(c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info()));
+  return closes(stars, hole_faces, cells, existing) ? cells : std::vector<TetKey>();
+}
+
+// The cone from cavity vertex v over every hole face not incident to it: a tetrahedralization
+// of a closed cavity that is star-shaped from v (every cone cell on the inner side of its hole
+// face, so the cells cover the cavity once). Empty when not.
+std::vector<TetKey> cone_cells(const StarSet& stars, const std::vector<Hole>& cavity, int v,
+                               const Incidence& existing) {
+  std::unordered_set<Face, IdArrayHash> hole_faces;
+  std::vector<TetKey> cells;
+  for (const Hole& h : cavity) {
+    hole_faces.insert(h.face);
+    if (std::find(h.face.begin(), h.face.end(), v) != h.face.end()) continue;
+    double inner = orientation(stars, h.face, v), outer = orientation(stars, h.face, h.apex);
+    if (inner == 0 || (inner > 0) == (outer > 0)) return {};
+    cells.push_back(make_key(h.face[0], h.face[1], h.face[2], v));
   }
-  std::size_t holes_used = 0;
-  for (const auto& [face, count] : uses) {
-    if (hole_faces.count(face)) {
-      if (count != 1) return {};
-      ++holes_used;
-    } else if (existing.count(face) || (count == 1 && !on_surface(stars, face[0], face[1], face[2]))) {
-      return {};
-    }
-  }
-  if (holes_used != hole_faces.size()) return {};
-  return cells;
+  return closes(stars, hole_faces, cells, existing) ? cells : std::vector<TetKey>();
 }
 
 // Mean-ratio quality of a cell, the worst over its vertices' metrics.
@@ -171,13 +192,17 @@ Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence
   // Of the metrics that close the cavity, the one whose worst cell is best.
   Fill best;
   if (vertices.size() < 4) return best;
-  for (std::size_t i = 0; i < std::min(vertices.size(), kMetricsTried); ++i) {
-    auto cells = closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing);
-    if (cells.empty()) continue;
+  auto consider = [&](std::vector<TetKey> cells) {
+    if (cells.empty()) return;
     double worst = 1e300;
     for (const TetKey& k : cells) worst = std::min(worst, quality_in_own_metrics(stars, k));
     if (worst > best.worst_quality) best = {std::move(cells), worst};
-  }
+  };
+  for (std::size_t i = 0; i < std::min(vertices.size(), kMetricsTried); ++i)
+    consider(closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing));
+  // Cones (when the Delaunay cells of the vertices miss a hole face, as in a constant metric
+  // where every vertex metric gives the same triangulation).
+  for (int v : vertices) consider(cone_cells(stars, cavity, v, existing));
   return best;
 }
 

@@ -19,7 +19,14 @@ aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
 # end (hundreds of inconsistent stars) and the merge must still close every cavity.
 aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
             --expect-stat "cavities_unfilled=0")
-# Not yet: the cylinder (curved patch) and the L prism (reflex crease) run past 120 s (README).
+# The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
+# inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
+# Delaunay cells of the cavity miss a hole face).
+aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
+            --expect-stat "cavities_unfilled=0")
+# Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not closed: two
+# triangulations of the same curved-surface quad meet there (42 open boundary edges, 10 faces
+# off the surface), which the cavity fill does not see as a hole.
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
