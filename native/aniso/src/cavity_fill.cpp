@@ -206,6 +206,28 @@ Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence
   return best;
 }
 
+// Surface faces (held by one cell, on the surface) with an edge that is not shared by exactly
+// two surface faces, each with the apex of its cell.
+std::vector<Hole> mismatched_surface_faces(const StarSet& stars, const Incidence& faces) {
+  std::vector<Hole> surface;
+  std::unordered_map<long long, int> faces_on_edge;
+  auto edge = [](int a, int b) { return (long long)std::min(a, b) << 32 | unsigned(std::max(a, b)); };
+  for (const auto& [face, apexes] : faces)
+    if (apexes.size() == 1 && on_surface(stars, face[0], face[1], face[2])) {
+      surface.push_back({face, apexes[0]});
+      for (int i = 0; i < 3; ++i) ++faces_on_edge[edge(face[i], face[(i + 1) % 3])];
+    }
+  std::vector<Hole> mismatched;
+  for (const Hole& h : surface)
+    for (int i = 0; i < 3; ++i)
+      if (faces_on_edge[edge(h.face[i], h.face[(i + 1) % 3])] != 2) {
+        mismatched.push_back(h);
+        break;
+      }
+  std::sort(mismatched.begin(), mismatched.end(), [](const Hole& a, const Hole& b) { return a.face < b.face; });
+  return mismatched;
+}
+
 }  // namespace
 
 bool on_surface(const StarSet& stars, int a, int b, int c) {
@@ -218,44 +240,86 @@ bool on_surface(const StarSet& stars, int a, int b, int c) {
   return stars.domain().nearest_on_patches(centroid).distance <= kSurfaceTolerance * longest;
 }
 
-void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statistics& statistics) {
+namespace {
+
+struct FillCounts {
   long filled = 0, added = 0, removed = 0;
   std::size_t unfilled = 0, holes_before = 0;
+};
+
+// The growth rounds: fills every cavity of `cells` (after taking out `taken_out`), growing the
+// ones no fill closes.
+FillCounts close_cavities(const StarSet& stars, std::vector<TetKey>& cells,
+                          const std::unordered_set<TetKey, IdArrayHash>& taken_out) {
+  FillCounts counts;
+  cells.erase(std::remove_if(cells.begin(), cells.end(), [&](const TetKey& k) { return taken_out.count(k) > 0; }),
+              cells.end());
+  counts.removed = long(taken_out.size());
   for (int round = 0; round <= kGrowthRounds; ++round) {
     Incidence faces = incidence_of(cells);
     std::vector<Hole> holes;
     for (const auto& [face, apexes] : faces)
       if (apexes.size() == 1 && !on_surface(stars, face[0], face[1], face[2])) holes.push_back({face, apexes[0]});
     std::sort(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.face < b.face; });
-    if (round == 0) holes_before = holes.size();
+    if (round == 0) counts.holes_before = holes.size();
     std::vector<TetKey> new_cells;
     std::unordered_set<TetKey, IdArrayHash> to_remove;
-    unfilled = 0;
+    bool last_round = round == kGrowthRounds;
+    counts.unfilled = 0;
     for (const auto& cavity : cavities_of(holes)) {
       Fill f = fill(stars, cavity, faces);
-      bool last_round = round == kGrowthRounds;
       if (!f.cells.empty() && (last_round || f.worst_quality >= kFillQuality)) {
-        ++filled;
+        ++counts.filled;
         new_cells.insert(new_cells.end(), f.cells.begin(), f.cells.end());
         continue;
       }
-      ++unfilled;
+      ++counts.unfilled;
       if (!last_round)  // grow: the cells holding its hole faces join the cavity
         for (const Hole& h : cavity) to_remove.insert(make_key(h.face[0], h.face[1], h.face[2], h.apex));
     }
-    added += long(new_cells.size());
-    removed += long(to_remove.size());
+    counts.added += long(new_cells.size());
+    counts.removed += long(to_remove.size());
     cells.erase(std::remove_if(cells.begin(), cells.end(), [&](const TetKey& k) { return to_remove.count(k) > 0; }),
                 cells.end());
     cells.insert(cells.end(), new_cells.begin(), new_cells.end());
-    if (unfilled == 0) break;
+    if (counts.unfilled == 0) break;
   }
   std::sort(cells.begin(), cells.end());
-  statistics.set("hole_faces_before_fill", double(holes_before));
-  statistics.set("cavities_filled", double(filled));
-  statistics.set("cavities_unfilled", double(unfilled));
-  statistics.set("cavity_cells_added", double(added));
-  statistics.set("cavity_cells_removed", double(removed));
+  return counts;
+}
+
+}  // namespace
+
+void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statistics& statistics) {
+  FillCounts counts = close_cavities(stars, cells, {});
+  // Two triangulations of one piece of surface (a quad split both ways by cells of different
+  // stars) leave surface edges not held by exactly two surface faces, and no hole face. Second
+  // pass: the cells holding those faces are taken out and their cavities filled; kept only when
+  // it leaves fewer mismatches and no more open cavities.
+  std::vector<Hole> mismatched = mismatched_surface_faces(stars, incidence_of(cells));
+  std::size_t mismatched_before = mismatched.size();
+  if (!mismatched.empty()) {
+    std::unordered_set<TetKey, IdArrayHash> taken_out;
+    for (const Hole& h : mismatched) taken_out.insert(make_key(h.face[0], h.face[1], h.face[2], h.apex));
+    std::vector<TetKey> retry = cells;
+    FillCounts second = close_cavities(stars, retry, taken_out);
+    std::vector<Hole> left = mismatched_surface_faces(stars, incidence_of(retry));
+    if (second.unfilled <= counts.unfilled && left.size() < mismatched.size()) {
+      cells = std::move(retry);
+      mismatched = std::move(left);
+      counts.filled += second.filled;
+      counts.added += second.added;
+      counts.removed += second.removed;
+      counts.unfilled = second.unfilled;
+    }
+  }
+  statistics.set("hole_faces_before_fill", double(counts.holes_before));
+  statistics.set("surface_faces_mismatched_before_fill", double(mismatched_before));
+  statistics.set("surface_faces_mismatched", double(mismatched.size()));
+  statistics.set("cavities_filled", double(counts.filled));
+  statistics.set("cavities_unfilled", double(counts.unfilled));
+  statistics.set("cavity_cells_added", double(counts.added));
+  statistics.set("cavity_cells_removed", double(counts.removed));
 }
 
 }  // namespace aniso

@@ -7,6 +7,9 @@
 // grown by the cells around it (up to a few layers) and tried again, and so is one whose best
 // fill has a cell of mean-ratio quality under 0.2 (taken in the last round); what is open after
 // that stays open and is counted (STATS cavities_unfilled, boundary_triangles_off_surface).
+// A second pass takes out the cells of surface faces whose edges are not shared by exactly two
+// surface faces (one piece of surface triangulated two ways) and fills again, kept when better
+// (STATS surface_faces_mismatched).
 #include <vector>
 
 #include "fcm/mesher.h"

@@ -24,9 +24,9 @@ aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-s
 # Delaunay cells of the cavity miss a hole face).
 aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
             --expect-stat "cavities_unfilled=0")
-# Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not closed: two
-# triangulations of the same curved-surface quad meet there (42 open boundary edges, 10 faces
-# off the surface), which the cavity fill does not see as a hole.
+# Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not quite closed:
+# two triangulations of one curved-surface quad meet there (4 open boundary edges left of 42
+# after the second fill pass).
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
