@@ -228,6 +228,20 @@ std::vector<Hole> mismatched_surface_faces(const StarSet& stars, const Incidence
   return mismatched;
 }
 
+// Faces held by one cell whose centroid is off the PSC by more than 1e-3 of its diagonal (the
+// count merged_mesh reports as boundary_triangles_off_surface): chords cutting a curved patch.
+std::size_t faces_off_surface(const StarSet& stars, const std::vector<TetKey>& cells) {
+  const Domain& domain = stars.domain();
+  double tolerance = 1e-3 * (domain.box_max() - domain.box_min()).norm();
+  std::size_t count = 0;
+  for (const auto& [face, apexes] : incidence_of(cells)) {
+    if (apexes.size() != 1) continue;
+    Vec3 centroid = (stars.site(face[0]).point + stars.site(face[1]).point + stars.site(face[2]).point) / 3.0;
+    count += domain.nearest_on_patches(centroid).distance > tolerance;
+  }
+  return count;
+}
+
 }  // namespace
 
 bool on_surface(const StarSet& stars, int a, int b, int c) {
@@ -311,6 +325,28 @@ void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statis
       counts.added += second.added;
       counts.removed += second.removed;
       counts.unfilled = second.unfilled;
+    }
+  }
+  // Third pass, the same way: the cells under kFillQuality are taken out and their cavities
+  // refilled; kept when the worst cell improves and no cavity is left open.
+  auto worst_of = [&](const std::vector<TetKey>& mesh) {
+    double worst = 1e300;
+    for (const TetKey& k : mesh) worst = std::min(worst, quality_in_own_metrics(stars, k));
+    return worst;
+  };
+  std::unordered_set<TetKey, IdArrayHash> poor;
+  for (const TetKey& k : cells)
+    if (quality_in_own_metrics(stars, k) < kFillQuality) poor.insert(k);
+  if (!poor.empty() && counts.unfilled == 0) {
+    std::vector<TetKey> retry = cells;
+    FillCounts third = close_cavities(stars, retry, poor);
+    if (third.unfilled == 0 && worst_of(retry) > worst_of(cells) &&
+        mismatched_surface_faces(stars, incidence_of(retry)).size() <= mismatched.size() &&
+        faces_off_surface(stars, retry) <= faces_off_surface(stars, cells)) {
+      cells = std::move(retry);
+      counts.filled += third.filled;
+      counts.added += third.added;
+      counts.removed += third.removed;
     }
   }
   statistics.set("hole_faces_before_fill", double(counts.holes_before));

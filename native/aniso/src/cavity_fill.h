@@ -9,7 +9,8 @@
 // that stays open and is counted (STATS cavities_unfilled, boundary_triangles_off_surface).
 // A second pass takes out the cells of surface faces whose edges are not shared by exactly two
 // surface faces (one piece of surface triangulated two ways) and fills again, kept when better
-// (STATS surface_faces_mismatched).
+// (STATS surface_faces_mismatched). A third pass refills the cells of quality under 0.2 the same
+// way, kept when the worst cell improves and nothing opens or leaves the surface.
 #include <vector>
 
 #include "fcm/mesher.h"

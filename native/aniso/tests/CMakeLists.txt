@@ -17,13 +17,14 @@ aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
             --expect-stat "metric_edge_share_in_range>=0.85")
 # A graded field (cube-linear's 5:1 grading in z, see check_aniso.py): the stars disagree at the
 # end (hundreds of inconsistent stars) and the merge must still close every cavity.
+# Cells under quality 0.2 are refilled the same way (0.09 without that pass).
 aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
-            --expect-stat "cavities_unfilled=0")
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
 # The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
 # inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
 # Delaunay cells of the cavity miss a hole face).
 aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
-            --expect-stat "cavities_unfilled=0")
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
 # Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not quite closed:
 # two triangulations of one curved-surface quad meet there (4 open boundary edges left of 42
 # after the second fill pass).
