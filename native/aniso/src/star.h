@@ -14,8 +14,10 @@ namespace aniso {
 
 using TetKey = std::array<int, 4>;  // sorted vertex ids
 
-struct TetKeyHash {
-  std::size_t operator()(const TetKey& k) const {
+// FNV-1a over the ids of a sorted cell or face key.
+struct IdArrayHash {
+  template <std::size_t N>
+  std::size_t operator()(const std::array<int, N>& k) const {
     std::size_t h = 1469598103934665603ull;
     for (int v : k) h = (h ^ std::size_t(unsigned(v))) * 1099511628211ull;
     return h;
@@ -35,7 +37,7 @@ struct Star {
   std::vector<StarCell> cells;   // every finite cell incident to the center
   std::vector<int> link;         // the other vertices of those cells
   bool exact = true;             // false when the neighbourhood search hit its cap
-  double reach = 0;              // max over cells of d_v(v, c) + r (M_v units)
+  double reach = 0;              // max over restricted cells of d_v(v, c) + r (M_v units)
   double hull_extent = 0;        // max d_v(v, u) over hull facets (v, u, w) off the surface
 
   // True when p lies strictly inside the M_v-circumball of one of the cells.

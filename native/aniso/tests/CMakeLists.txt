@@ -15,7 +15,19 @@ aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25 --sl
             --expect-stat "metric_quality_min>=0.3")
 aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
             --expect-stat "metric_edge_share_in_range>=0.85")
-# Not yet: the cylinder (curved patch) and the L prism (reflex crease) run past 120 s (README).
+# A graded field (cube-linear's 5:1 grading in z, see check_aniso.py): the stars disagree at the
+# end (hundreds of inconsistent stars) and the merge must still close every cavity.
+# Cells under quality 0.2 are refilled the same way (0.09 without that pass).
+aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
+# The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
+# inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
+# Delaunay cells of the cavity miss a hole face).
+aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
+# Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not quite closed:
+# two triangulations of one curved-surface quad meet there (4 open boundary edges left of 42
+# after the second fill pass).
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
