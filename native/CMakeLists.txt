@@ -16,6 +16,7 @@ add_library(fcm_mesher STATIC
   src/psc.cpp
   src/psc_validation.cpp
   src/aabb_domain.cpp
+  src/surface_grid.cpp
   src/protecting_balls.cpp
   src/restricted_delaunay.cpp
   src/initialization.cpp

@@ -5,7 +5,7 @@
 
 namespace fcm {
 
-AabbDomain::AabbDomain(const Psc& psc) : psc_(psc) {
+AabbDomain::AabbDomain(const Psc& psc, double query_length) : psc_(psc) {
   for (const CreaseChain& chain : psc.creases)
     for (std::size_t i = 1; i < chain.vertices.size(); ++i)
     {
@@ -32,6 +32,11 @@ AabbDomain::AabbDomain(const Psc& psc) : psc_(psc) {
     subdomains_.push_back(std::move(subdomain));
   }
   for (const Point& p : psc.points) bbox_ += p.bbox();
+  if (query_length > 0 && !psc.triangles.empty()) {
+    grid_ = std::make_unique<SurfaceGrid>(psc.triangles, bbox_, query_length);
+    triangle_boxes_.reserve(psc.triangles.size());
+    for (const Triangle& t : psc.triangles) triangle_boxes_.push_back(t.bbox());
+  }
   double diagonal = std::sqrt(CGAL::square(bbox_.xmax() - bbox_.xmin()) + CGAL::square(bbox_.ymax() - bbox_.ymin()) +
                               CGAL::square(bbox_.zmax() - bbox_.zmin()));
   for (auto& [patch, part] : patches_) {
@@ -85,26 +90,47 @@ int AabbDomain::subdomain_at(const Point& p) const {
   return 0;
 }
 
+namespace {
+// A point hit, or both ends of a coplanar overlap.
+template <class Found>
+void add_hits(const Found& found, int patch, std::vector<SurfaceHit>& hits) {
+  if (const Point* p = boost::get<Point>(&found)) {
+    hits.push_back({*p, patch});
+  } else if (const Segment* s = boost::get<Segment>(&found)) {
+    hits.push_back({s->source(), patch});
+    hits.push_back({s->target(), patch});
+  }
+}
+}  // namespace
+
 template <class Query>
 void AabbDomain::collect_hits(const Query& q, std::vector<SurfaceHit>& hits) const {
   using Intersection = typename TriangleTree::Intersection_and_primitive_id<Query>::Type;
   thread_local std::vector<Intersection> found;
   found.clear();
   triangle_tree_.all_intersections(q, std::back_inserter(found));
-  for (const Intersection& item : found) {
-    int patch = psc_.triangle_patch[item.second - psc_.triangles.begin()];
-    if (const Point* p = boost::get<Point>(&item.first)) {
-      hits.push_back({*p, patch});
-    } else if (const Segment* s = boost::get<Segment>(&item.first)) {
-      hits.push_back({s->source(), patch});
-      hits.push_back({s->target(), patch});
-    }
+  for (const Intersection& item : found) add_hits(item.first, psc_.triangle_patch[item.second - psc_.triangles.begin()], hits);
+}
+
+// The same construction as the tree's (the kernel's Intersect_3 on query and triangle), on the
+// grid's candidates whose box meets the segment's.
+void AabbDomain::collect_grid_hits(const Segment& s, const std::vector<std::uint32_t>& candidates,
+                                   std::vector<SurfaceHit>& hits) const {
+  const CGAL::Bbox_3 box = s.bbox();
+  auto intersect = Kernel().intersect_3_object();
+  for (std::uint32_t t : candidates) {
+    if (!CGAL::do_overlap(box, triangle_boxes_[t])) continue;
+    if (auto found = intersect(s, psc_.triangles[t])) add_hits(*found, psc_.triangle_patch[t], hits);
   }
 }
 
 void AabbDomain::intersect(const Segment& s, std::vector<SurfaceHit>& hits) const {
   if (s.is_degenerate()) return;
-  collect_hits(s, hits);
+  thread_local std::vector<std::uint32_t> candidates;
+  if (grid_ && grid_->candidates(s, candidates))
+    collect_grid_hits(s, candidates, hits);
+  else
+    collect_hits(s, hits);
 }
 
 void AabbDomain::intersect(const Ray& r, std::vector<SurfaceHit>& hits) const {

@@ -9,6 +9,7 @@
 
 #include "geometry_types.h"
 #include "psc.h"
+#include "surface_grid.h"
 
 namespace fcm {
 
@@ -19,7 +20,9 @@ struct SurfaceHit {
 
 class AabbDomain {
  public:
-  explicit AabbDomain(const Psc& psc);
+  // `query_length`: the typical length of the dual edges intersected (the mesh size); > 0 builds
+  // a surface grid of that cell size for them, 0 leaves every query to the AABB tree.
+  explicit AabbDomain(const Psc& psc, double query_length = 0);
 
   // The subdomain (solid index, 1-based) strictly containing p, 0 outside every solid.
   int subdomain_at(const Point& p) const;
@@ -48,11 +51,14 @@ class AabbDomain {
  private:
   template <class Query>
   void collect_hits(const Query& q, std::vector<SurfaceHit>& hits) const;
+  void collect_grid_hits(const Segment& s, const std::vector<std::uint32_t>& candidates, std::vector<SurfaceHit>& hits) const;
 
   const Psc& psc_;
   std::vector<Segment> crease_segments_;
   std::vector<int> crease_segment_ids_;
   TriangleTree triangle_tree_;
+  std::vector<CGAL::Bbox_3> triangle_boxes_;
+  std::unique_ptr<SurfaceGrid> grid_;
   SegmentTree crease_tree_;
   // One inside test per subdomain, over its own closed shell.
   struct Subdomain {

@@ -106,7 +106,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   lap("validate");
 
   progress("initialize", 0, 1, "AABB trees and crease protection");
-  AabbDomain domain(psc);
+  AabbDomain domain(psc, parameters.max_size);
   CreaseProtection protection(psc, domain, sizes, parameters.min_size, parameters.facet_distance);
   RestrictedDelaunay rd(domain);
   initialize_mesh(rd, protection, parameters.max_size);

@@ -1,0 +1,96 @@
+#include "surface_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace fcm {
+namespace {
+// Beyond this many cells per query the tree is faster (long dual edges of the far cells).
+constexpr std::size_t kMaxQueryCells = 64;
+constexpr double kMaxGridCells = double(1 << 21);
+// A triangle is listed in every cell it meets grown by this fraction of the cell size, which
+// covers the rounding of the cell bounds and of a query point's cell index many times over.
+constexpr double kCellMargin = 1e-3;
+}  // namespace
+
+SurfaceGrid::SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbox_3& box, double cell_size) {
+  // Half a cell of border on each side: no triangle lies in a border cell's outer half.
+  double extent[3];
+  for (int axis = 0; axis < 3; ++axis) extent[axis] = box.max(axis) - box.min(axis);
+  cell_size_ = cell_size;
+  auto cells_for = [&](double size) {
+    double total = 1;
+    for (int axis = 0; axis < 3; ++axis) total *= std::floor(extent[axis] / size) + 2;
+    return total;
+  };
+  while (cells_for(cell_size_) > kMaxGridCells) cell_size_ *= 1.25;
+  for (int axis = 0; axis < 3; ++axis) {
+    origin_[axis] = box.min(axis) - 0.5 * cell_size_;
+    counts_[axis] = static_cast<int>(std::floor(extent[axis] / cell_size_)) + 2;
+  }
+
+  const double margin = kCellMargin * cell_size_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> memberships;  // (cell, triangle)
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const CGAL::Bbox_3 b = triangles[t].bbox();
+    int first[3], last[3];
+    for (int axis = 0; axis < 3; ++axis) cell_range(b.min(axis) - margin, b.max(axis) + margin, axis, first[axis], last[axis]);
+    const bool single = first[0] == last[0] && first[1] == last[1] && first[2] == last[2];
+    for (int i = first[0]; i <= last[0]; ++i)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int k = first[2]; k <= last[2]; ++k) {
+          CGAL::Bbox_3 cell(origin_[0] + i * cell_size_ - margin, origin_[1] + j * cell_size_ - margin,
+                            origin_[2] + k * cell_size_ - margin, origin_[0] + (i + 1) * cell_size_ + margin,
+                            origin_[1] + (j + 1) * cell_size_ + margin, origin_[2] + (k + 1) * cell_size_ + margin);
+          if (single || CGAL::do_intersect(triangles[t], cell))
+            memberships.emplace_back(static_cast<std::uint32_t>(cell_index(i, j, k)), static_cast<std::uint32_t>(t));
+        }
+  }
+  std::sort(memberships.begin(), memberships.end());
+  const std::size_t cell_count = std::size_t(counts_[0]) * counts_[1] * counts_[2];
+  cell_start_.assign(cell_count + 1, 0);
+  triangle_ids_.reserve(memberships.size());
+  for (const auto& [cell, t] : memberships) {
+    ++cell_start_[cell + 1];
+    triangle_ids_.push_back(t);
+  }
+  for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+}
+
+void SurfaceGrid::cell_range(double lo, double hi, int axis, int& first, int& last) const {
+  // Clamped: beyond the grid there are no triangles, so the border cells stand for everything outside.
+  double a = std::floor((lo - origin_[axis]) / cell_size_), b = std::floor((hi - origin_[axis]) / cell_size_);
+  const double top = counts_[axis] - 1;
+  first = static_cast<int>(std::clamp(a, 0.0, top));
+  last = static_cast<int>(std::clamp(b, 0.0, top));
+}
+
+std::size_t SurfaceGrid::cell_index(int i, int j, int k) const {
+  return (std::size_t(k) * counts_[1] + j) * counts_[0] + i;
+}
+
+bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const {
+  candidates.clear();
+  const CGAL::Bbox_3 b = s.bbox();
+  int first[3], last[3];
+  std::size_t cells = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    cell_range(b.min(axis), b.max(axis), axis, first[axis], last[axis]);
+    cells *= std::size_t(last[axis] - first[axis] + 1);
+  }
+  if (cells > kMaxQueryCells) return false;
+  for (int k = first[2]; k <= last[2]; ++k)
+    for (int j = first[1]; j <= last[1]; ++j)
+      for (int i = first[0]; i <= last[0]; ++i) {
+        const std::size_t c = cell_index(i, j, k);
+        candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c], triangle_ids_.begin() + cell_start_[c + 1]);
+      }
+  if (cells > 1) {
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
+  return true;
+}
+
+}  // namespace fcm

@@ -1,0 +1,37 @@
+#pragma once
+// A uniform grid over the PSC triangles, for the short segment queries of the restricted Delaunay
+// triangulation (the dual power edges, about one mesh size long). Each grid cell lists the
+// triangles that meet it, so a segment deep inside the domain finds empty cells at once and one
+// near the surface gets the few triangles around it, where the AABB tree walks a dozen levels of
+// boxes per query. The grid only selects candidates: the intersections themselves are computed as
+// the tree computes them, so both give the same hits.
+#include <cstdint>
+#include <vector>
+
+#include "geometry_types.h"
+
+namespace fcm {
+
+class SurfaceGrid {
+ public:
+  // Cells of about `cell_size` over `box` (grown when the grid would be too large).
+  SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbox_3& box, double cell_size);
+
+  // Indices (ascending, each once) of the triangles that may meet `s`; false, leaving
+  // `candidates` empty, when `s` spans too many cells for the grid to pay off.
+  bool candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const;
+
+ private:
+  // Index range [first, last] of the cells along one axis that `lo`..`hi` can touch.
+  void cell_range(double lo, double hi, int axis, int& first, int& last) const;
+  std::size_t cell_index(int i, int j, int k) const;
+
+  double origin_[3];
+  double cell_size_;
+  int counts_[3];
+  // Compressed rows: the triangles of cell c are triangle_ids_[cell_start_[c] .. cell_start_[c+1]).
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> triangle_ids_;
+};
+
+}  // namespace fcm
