@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 
 namespace fcm {
 
@@ -190,37 +189,15 @@ void RestrictedDelaunay::compute_cell(CellHandle c) {
       c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
 }
 
-bool RestrictedDelaunay::DualEdgeKey::operator==(const DualEdgeKey& other) const {
-  // Bitwise: -0.0 and 0.0 are different queries for the floating-point intersection code.
-  return ray == other.ray && std::memcmp(coordinates.data(), other.coordinates.data(), sizeof coordinates) == 0;
-}
-
-std::size_t RestrictedDelaunay::DualEdgeKeyHash::operator()(const DualEdgeKey& key) const {
-  std::uint64_t hash = key.ray;
-  for (double x : key.coordinates) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &x, sizeof bits);
-    hash = (hash ^ bits) * 0x100000001b3ULL;
-    hash ^= hash >> 29;
-  }
-  return static_cast<std::size_t>(hash);
-}
-
 template <class Query>
-const std::vector<SurfaceHit>& RestrictedDelaunay::dual_edge_hits(const DualEdgeKey& key, const Query& query) {
-  // The hits that pay off are those of the move just undone, so a small memo that starts over
-  // when full is enough.
-  constexpr std::size_t max_entries = std::size_t(1) << 13;
-  auto found = dual_edge_hits_.find(key);
-  if (found != dual_edge_hits_.end()) return found->second;
-  if (dual_edge_hits_.size() >= max_entries) dual_edge_hits_.clear();
-  std::vector<SurfaceHit> hits;
-  domain_.intersect(query, hits);
-  std::sort(hits.begin(), hits.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+const std::vector<SurfaceHit>& RestrictedDelaunay::dual_edge_hits(const Query& query) {
+  hits_.clear();
+  domain_.intersect(query, hits_);
+  std::sort(hits_.begin(), hits_.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
     return std::make_tuple(a.point.x(), a.point.y(), a.point.z(), a.patch) <
            std::make_tuple(b.point.x(), b.point.y(), b.point.z(), b.patch);
   });
-  return dual_edge_hits_.emplace(key, std::move(hits)).first->second;
+  return hits_;
 }
 
 void RestrictedDelaunay::compute_facet(CellHandle c, int i) {
@@ -233,7 +210,7 @@ void RestrictedDelaunay::compute_facet(CellHandle c, int i) {
   if (!c_infinite && !n_infinite) {
     const Point& a = c->info().orthocenter;
     const Point& b = n->info().orthocenter;
-    hits = &dual_edge_hits({{a.x(), a.y(), a.z(), b.x(), b.y(), b.z()}, false}, Segment(a, b));
+    hits = &dual_edge_hits(Segment(a, b));
   } else if (c_infinite != n_infinite) {
     // A convex hull facet (or a facet through the infinite vertex, which has no dual to test).
     CellHandle finite = c_infinite ? n : c;
@@ -246,8 +223,7 @@ void RestrictedDelaunay::compute_facet(CellHandle c, int i) {
       Vector normal = CGAL::cross_product(b - a, d - a);
       if (normal * (position(finite->vertex(opposite)) - a) > 0) normal = -normal;
       const Point& source = finite->info().orthocenter;
-      hits = &dual_edge_hits({{source.x(), source.y(), source.z(), normal.x(), normal.y(), normal.z()}, true},
-                             Ray(source, normal));
+      hits = &dual_edge_hits(Ray(source, normal));
     }
   }
   if (!hits->empty()) {

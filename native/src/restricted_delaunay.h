@@ -5,7 +5,6 @@
 // filled for every cell an insertion or removal creates, so the refinement reads them for free.
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include <CGAL/Robust_weighted_circumcenter_filtered_traits_3.h>
@@ -49,22 +48,10 @@ class RestrictedDelaunay {
   void fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last);
   void compute_cell(CellHandle c);
   void compute_facet(CellHandle c, int i);
-  // A dual edge is a segment between two orthocenters or, for a hull facet, a ray (source and
-  // direction); its surface hits depend on these six coordinates only.
-  struct DualEdgeKey {
-    std::array<double, 6> coordinates;
-    bool ray;
-    bool operator==(const DualEdgeKey& other) const;
-  };
-  struct DualEdgeKeyHash {
-    std::size_t operator()(const DualEdgeKey& key) const;
-  };
-  // The surface hits of a dual edge, sorted. Memoized: a rejected relocation rebuilds the cells
-  // it changed from the same vertices, hence the same orthocenters bit for bit, and the AABB
-  // queries dominate the cost of the caches. The memo returns exactly what a fresh query would,
-  // so it never changes the output.
+  // The surface hits of a dual edge (a segment between two orthocenters or, for a hull facet, a
+  // ray), sorted so that their order does not depend on the search structure.
   template <class Query>
-  const std::vector<SurfaceHit>& dual_edge_hits(const DualEdgeKey& key, const Query& query);
+  const std::vector<SurfaceHit>& dual_edge_hits(const Query& query);
 
   const AabbDomain& domain_;
   RegularTriangulation tr_;
@@ -75,7 +62,7 @@ class RestrictedDelaunay {
   std::uint64_t next_vertex_id_ = 1;
   double duplicate_tolerance2_;  // two surface hits closer than this are one hit (shared PSC edge)
   mutable CellHandle hint_;
-  std::unordered_map<DualEdgeKey, std::vector<SurfaceHit>, DualEdgeKeyHash> dual_edge_hits_;
+  std::vector<SurfaceHit> hits_;
   const std::vector<SurfaceHit> no_hits_;
   std::vector<CellHandle> dying_, star_;
   std::vector<char> known_;
