@@ -112,16 +112,19 @@ void AabbDomain::collect_hits(const Query& q, std::vector<SurfaceHit>& hits) con
   for (const Intersection& item : found) add_hits(item.first, psc_.triangle_patch[item.second - psc_.triangles.begin()], hits);
 }
 
-// The same construction as the tree's (the kernel's Intersect_3 on query and triangle), on the
-// grid's candidates whose box meets the segment's.
-void AabbDomain::collect_grid_hits(const Segment& s, const std::vector<std::uint32_t>& candidates,
+// The same construction as the tree's (the kernel's Intersect_3 on query and triangle), once per
+// grid candidate whose box meets the segment's.
+void AabbDomain::collect_grid_hits(const Segment& s, std::vector<std::uint32_t>& candidates,
                                    std::vector<SurfaceHit>& hits) const {
   const CGAL::Bbox_3 box = s.bbox();
+  candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                  [&](std::uint32_t t) { return !CGAL::do_overlap(box, triangle_boxes_[t]); }),
+                   candidates.end());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   auto intersect = Kernel().intersect_3_object();
-  for (std::uint32_t t : candidates) {
-    if (!CGAL::do_overlap(box, triangle_boxes_[t])) continue;
+  for (std::uint32_t t : candidates)
     if (auto found = intersect(s, psc_.triangles[t])) add_hits(*found, psc_.triangle_patch[t], hits);
-  }
 }
 
 void AabbDomain::intersect(const Segment& s, std::vector<SurfaceHit>& hits) const {

@@ -51,7 +51,7 @@ class AabbDomain {
  private:
   template <class Query>
   void collect_hits(const Query& q, std::vector<SurfaceHit>& hits) const;
-  void collect_grid_hits(const Segment& s, const std::vector<std::uint32_t>& candidates, std::vector<SurfaceHit>& hits) const;
+  void collect_grid_hits(const Segment& s, std::vector<std::uint32_t>& candidates, std::vector<SurfaceHit>& hits) const;
 
   const Psc& psc_;
   std::vector<Segment> crease_segments_;

@@ -247,17 +247,17 @@ void RestrictedDelaunay::compute_facet(CellHandle c, int i) {
   n->info().facets[j] = facet;
 }
 
-void RestrictedDelaunay::cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const {
+void RestrictedDelaunay::cells_in_conflict(const Point& p, std::vector<CellHandle>& cells, CellHandle near) const {
   WeightedPoint wp(p, 0);
   RegularTriangulation::Locate_type lt;
   int li, lj;
-  CellHandle c = tr_.locate(wp, lt, li, lj, hint_);
+  CellHandle c = tr_.locate(wp, lt, li, lj, near != CellHandle() ? near : hint_);
   if (lt == RegularTriangulation::VERTEX) return;
   tr_.find_conflicts(wp, c, CGAL::Emptyset_iterator(), std::back_inserter(cells));
 }
 
-std::pair<VertexHandle, double> RestrictedDelaunay::nearest_power_vertex(const Point& p) const {
-  VertexHandle v = tr_.nearest_power_vertex(p, hint_);
+std::pair<VertexHandle, double> RestrictedDelaunay::nearest_power_vertex(const Point& p, CellHandle near) const {
+  VertexHandle v = tr_.nearest_power_vertex(p, near != CellHandle() ? near : hint_);
   return {v, CGAL::squared_distance(p, position(v)) - weight(v)};
 }
 

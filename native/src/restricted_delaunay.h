@@ -31,9 +31,11 @@ class RestrictedDelaunay {
   bool move_in_place(VertexHandle v, const Point& p, std::vector<CellHandle>& fresh);
 
   // Cells whose orthosphere `p` (unweighted) is in conflict with: those an insertion would destroy.
-  void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const;
+  // `near`: a cell close to p where the walk starts (default: where the last change was), which
+  // only saves time.
+  void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells, CellHandle near = CellHandle()) const;
   // The vertex of least power distance to `p`, and that power distance (< 0: p is inside its ball).
-  std::pair<VertexHandle, double> nearest_power_vertex(const Point& p) const;
+  std::pair<VertexHandle, double> nearest_power_vertex(const Point& p, CellHandle near = CellHandle()) const;
   bool is_edge(VertexHandle a, VertexHandle b) const;
 
   // Is `v` on `patch`? Crease and corner vertices are on every patch incident to their feature.

@@ -5,11 +5,13 @@ namespace {
 
 // The last check every candidate goes through: never insert inside a protecting ball (that would
 // hide the point and could break the protected crease edges) nor closer than min_size to a vertex.
-SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, const Point& p, VertexInfo info) {
+// `near`: the element refined, next to p, where the point location starts.
+SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, const Point& p, VertexInfo info,
+                     CellHandle near) {
   SteinerPoint result;
   result.point = p;
   result.info = info;
-  auto [nearest, power] = rd.nearest_power_vertex(p);
+  auto [nearest, power] = rd.nearest_power_vertex(p, near);
   if (power < 0 && nearest->info().ball >= 0) {
     result.action = SteinerAction::refine_protection;
     result.ball = nearest->info().ball;
@@ -29,7 +31,7 @@ SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& c
   VertexInfo info;
   info.dimension = VertexDimension::patch;
   info.feature = facet.patch;
-  return checked(rd, criteria, facet.surface_center, info);
+  return checked(rd, criteria, facet.surface_center, info, c);
 }
 
 SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c) {
@@ -39,7 +41,7 @@ SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& cr
   const Point& p = c->info().orthocenter;
   thread_local std::vector<CellHandle> conflicts;
   conflicts.clear();
-  rd.cells_in_conflict(p, conflicts);
+  rd.cells_in_conflict(p, conflicts, c);
   // Encroachment: refine the restricted facet with the largest surface ball that contains p.
   CellHandle encroached_cell;
   int encroached_index = -1;
@@ -57,7 +59,7 @@ SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& cr
   if (encroached_index >= 0) return facet_steiner_point(rd, criteria, encroached_cell, encroached_index);
   VertexInfo info;
   info.dimension = VertexDimension::interior;
-  return checked(rd, criteria, p, info);
+  return checked(rd, criteria, p, info, c);
 }
 
 }  // namespace fcm

@@ -86,10 +86,6 @@ bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candi
         const std::size_t c = cell_index(i, j, k);
         candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c], triangle_ids_.begin() + cell_start_[c + 1]);
       }
-  if (cells > 1) {
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  }
   return true;
 }
 

@@ -17,8 +17,9 @@ class SurfaceGrid {
   // Cells of about `cell_size` over `box` (grown when the grid would be too large).
   SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbox_3& box, double cell_size);
 
-  // Indices (ascending, each once) of the triangles that may meet `s`; false, leaving
-  // `candidates` empty, when `s` spans too many cells for the grid to pay off.
+  // Indices of the triangles that may meet `s`, a triangle once per cell it shares with `s` (the
+  // caller filters first and removes repeats from the few left); false, leaving `candidates`
+  // empty, when `s` spans too many cells for the grid to pay off.
   bool candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const;
 
  private:
