@@ -9,8 +9,7 @@ namespace {
 // Beyond this many cells per query the tree is faster (long dual edges of the far cells).
 constexpr std::size_t kMaxQueryCells = 64;
 constexpr double kMaxGridCells = double(1 << 21);
-// A triangle is listed in every cell it meets grown by this fraction of the cell size, which
-// covers the rounding of the cell bounds and of a query point's cell index many times over.
+// How much cell_box grows a cell, as a fraction of the cell size.
 constexpr double kCellMargin = 1e-3;
 }  // namespace
 
@@ -40,10 +39,7 @@ SurfaceGrid::SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbo
     for (int i = first[0]; i <= last[0]; ++i)
       for (int j = first[1]; j <= last[1]; ++j)
         for (int k = first[2]; k <= last[2]; ++k) {
-          CGAL::Bbox_3 cell(origin_[0] + i * cell_size_ - margin, origin_[1] + j * cell_size_ - margin,
-                            origin_[2] + k * cell_size_ - margin, origin_[0] + (i + 1) * cell_size_ + margin,
-                            origin_[1] + (j + 1) * cell_size_ + margin, origin_[2] + (k + 1) * cell_size_ + margin);
-          if (single || CGAL::do_intersect(triangles[t], cell))
+          if (single || CGAL::do_intersect(triangles[t], cell_box(i, j, k)))
             memberships.emplace_back(static_cast<std::uint32_t>(cell_index(i, j, k)), static_cast<std::uint32_t>(t));
         }
   }
@@ -66,6 +62,13 @@ void SurfaceGrid::cell_range(double lo, double hi, int axis, int& first, int& la
   last = static_cast<int>(std::clamp(b, 0.0, top));
 }
 
+CGAL::Bbox_3 SurfaceGrid::cell_box(int i, int j, int k) const {
+  const double margin = kCellMargin * cell_size_;
+  return CGAL::Bbox_3(origin_[0] + i * cell_size_ - margin, origin_[1] + j * cell_size_ - margin,
+                      origin_[2] + k * cell_size_ - margin, origin_[0] + (i + 1) * cell_size_ + margin,
+                      origin_[1] + (j + 1) * cell_size_ + margin, origin_[2] + (k + 1) * cell_size_ + margin);
+}
+
 std::size_t SurfaceGrid::cell_index(int i, int j, int k) const {
   return (std::size_t(k) * counts_[1] + j) * counts_[0] + i;
 }
@@ -83,6 +86,8 @@ bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candi
   for (int k = first[2]; k <= last[2]; ++k)
     for (int j = first[1]; j <= last[1]; ++j)
       for (int i = first[0]; i <= last[0]; ++i) {
+        // A segment across several cells misses most of its box's other cells.
+        if (cells > 1 && !CGAL::do_intersect(s, cell_box(i, j, k))) continue;
         const std::size_t c = cell_index(i, j, k);
         candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c], triangle_ids_.begin() + cell_start_[c + 1]);
       }
