@@ -80,3 +80,12 @@ target_compile_definitions(fcm_independent_set_test PRIVATE CGAL_DISABLE_ROUNDIN
 target_link_libraries(fcm_independent_set_test PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
 add_test(NAME independent_set COMMAND fcm_independent_set_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(independent_set PROPERTIES TIMEOUT 120)
+
+# The surface grid gives the AABB tree's segment hits bit for bit (coarse and fine cells).
+add_executable(fcm_surface_grid_test surface_grid_test.cpp)
+target_include_directories(fcm_surface_grid_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+target_compile_definitions(fcm_surface_grid_test PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
+target_link_libraries(fcm_surface_grid_test PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
+add_test(NAME surface_grid_bracket COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
+add_test(NAME surface_grid_bracket_fine COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 1)
+add_test(NAME surface_grid_cylinder COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/cylinder_r3_h10.mesh 1.5)
