@@ -86,9 +86,10 @@ bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candi
   for (int k = first[2]; k <= last[2]; ++k)
     for (int j = first[1]; j <= last[1]; ++j)
       for (int i = first[0]; i <= last[0]; ++i) {
+        const std::size_t c = cell_index(i, j, k);
+        if (cell_start_[c] == cell_start_[c + 1]) continue;
         // A segment across several cells misses most of its box's other cells.
         if (cells > 1 && !CGAL::do_intersect(s, cell_box(i, j, k))) continue;
-        const std::size_t c = cell_index(i, j, k);
         candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c], triangle_ids_.begin() + cell_start_[c + 1]);
       }
   return true;
