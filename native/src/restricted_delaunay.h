@@ -5,7 +5,6 @@
 // filled for every cell an insertion or removal creates, so the refinement reads them for free.
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include <CGAL/Robust_weighted_circumcenter_filtered_traits_3.h>
@@ -32,9 +31,11 @@ class RestrictedDelaunay {
   bool move_in_place(VertexHandle v, const Point& p, std::vector<CellHandle>& fresh);
 
   // Cells whose orthosphere `p` (unweighted) is in conflict with: those an insertion would destroy.
-  void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells) const;
+  // `near`: a cell close to p where the walk starts (default: where the last change was), which
+  // only saves time.
+  void cells_in_conflict(const Point& p, std::vector<CellHandle>& cells, CellHandle near = CellHandle()) const;
   // The vertex of least power distance to `p`, and that power distance (< 0: p is inside its ball).
-  std::pair<VertexHandle, double> nearest_power_vertex(const Point& p) const;
+  std::pair<VertexHandle, double> nearest_power_vertex(const Point& p, CellHandle near = CellHandle()) const;
   bool is_edge(VertexHandle a, VertexHandle b) const;
 
   // Is `v` on `patch`? Crease and corner vertices are on every patch incident to their feature.
@@ -49,22 +50,10 @@ class RestrictedDelaunay {
   void fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last);
   void compute_cell(CellHandle c);
   void compute_facet(CellHandle c, int i);
-  // A dual edge is a segment between two orthocenters or, for a hull facet, a ray (source and
-  // direction); its surface hits depend on these six coordinates only.
-  struct DualEdgeKey {
-    std::array<double, 6> coordinates;
-    bool ray;
-    bool operator==(const DualEdgeKey& other) const;
-  };
-  struct DualEdgeKeyHash {
-    std::size_t operator()(const DualEdgeKey& key) const;
-  };
-  // The surface hits of a dual edge, sorted. Memoized: a rejected relocation rebuilds the cells
-  // it changed from the same vertices, hence the same orthocenters bit for bit, and the AABB
-  // queries dominate the cost of the caches. The memo returns exactly what a fresh query would,
-  // so it never changes the output.
+  // The surface hits of a dual edge (a segment between two orthocenters or, for a hull facet, a
+  // ray), sorted so that their order does not depend on the search structure.
   template <class Query>
-  const std::vector<SurfaceHit>& dual_edge_hits(const DualEdgeKey& key, const Query& query);
+  const std::vector<SurfaceHit>& dual_edge_hits(const Query& query);
 
   const AabbDomain& domain_;
   RegularTriangulation tr_;
@@ -75,7 +64,7 @@ class RestrictedDelaunay {
   std::uint64_t next_vertex_id_ = 1;
   double duplicate_tolerance2_;  // two surface hits closer than this are one hit (shared PSC edge)
   mutable CellHandle hint_;
-  std::unordered_map<DualEdgeKey, std::vector<SurfaceHit>, DualEdgeKeyHash> dual_edge_hits_;
+  std::vector<SurfaceHit> hits_;
   const std::vector<SurfaceHit> no_hits_;
   std::vector<CellHandle> dying_, star_;
   std::vector<char> known_;
