@@ -5,9 +5,11 @@
 //   - balls that are not consecutive do not intersect,
 //   - a ball does not reach a patch or a crease it does not lie on.
 // Radii start at 0.6 x the longer adjacent spacing, so consecutive balls always overlap
-// (0.6 + 0.6 > 1); with adjacent segments graded within 1.5x, every other ball stays disjoint
-// (0.6 x 1.5 < 1) on a straight crease and down to 4 samples per circle. Radii then shrink where
-// clearance demands; a segment whose balls stop overlapping is split.
+// (0.6 + 0.6 > 1). Adjacent segments are graded within 2x: segments are split in halves, so a
+// tighter bound would make every split force its neighbours' splits all along the chain (a
+// torus seam with one corner conflict ended 32 times finer than its size everywhere). Radii then
+// shrink where clearance or a non-adjacent ball demands; a segment whose balls stop overlapping
+// is split.
 #include "protecting_balls.h"
 
 #include <algorithm>
@@ -21,7 +23,7 @@ constexpr double kClearance = 0.9;      // keep 10 % distance from foreign featu
 constexpr double kMinimalOverlap = 1.02;  // r_a + r_b >= 1.02 chord
 constexpr double kCornerReach = 0.85;
 constexpr double kMaxReach = 0.95;  // a ball never reaches a neighbour's center (it would hide it)
-constexpr double kGrading = 1.5;          // max length ratio of adjacent segments of a chain
+constexpr double kGrading = 2.0;  // max length ratio of adjacent segments of a chain (halving: 2)
 
 // Length of the shorter neighbour of segment k (the chain wraps around when it is a loop
 // without corner); infinite when it has none.
@@ -224,7 +226,7 @@ std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
       const ProtectingBall& a = balls_[chain.balls[k]];
       const ProtectingBall& b = balls_[chain.balls[k + 1]];
       double length = chain.arc[k + 1] - chain.arc[k];
-      bool needed = length > segment_size(static_cast<int>(i), static_cast<int>(k)) * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) ||
+      bool needed = length > segment_size(static_cast<int>(i), static_cast<int>(k)) * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) * (1 + 1e-9) ||
                     a.radius + b.radius < kMinimalOverlap * distance(a.center, b.center) ||
                     chord_error(static_cast<int>(i), static_cast<int>(k)) > max_chord_error_;
       if (!needed) continue;
