@@ -162,7 +162,7 @@ int run(const CommandLine& cl) {
   fcm::MeditMesh mesh = aniso::merged_mesh(stars, statistics);
   statistics.set("vertices", double(mesh.vertex_count()));
   statistics.set("tets", double(mesh.tetrahedron_count()));
-  for (int rule = 1; rule <= 4; ++rule)
+  for (int rule = 1; rule <= 5; ++rule)
     statistics.set("insertions_rule" + std::to_string(rule), double(report.insertions[rule]));
   statistics.set("abandoned_cells", double(report.abandoned));
   statistics.set("pick_valid_fallbacks", double(report.pick_fallbacks));

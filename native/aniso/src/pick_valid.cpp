@@ -66,9 +66,9 @@ int PointPicker::hits(const Star& star, const Site& p, double scale) const {
   return count;
 }
 
-Candidate PointPicker::circumcenter(const StarCell& cell, const Metric& m) {
+Candidate PointPicker::at(const Vec3& p, const Metric& m, double scale) {
   Candidate c;
-  if (!place(cell.center, m, cell.radius, c.site)) return c;
+  if (!place(p, m, scale, c.site)) return c;
   if (stars_.has_site_within(c.site.point, c.site.metric, parameters_.min_separation)) {
     ++rejected_;
     return c;

@@ -24,8 +24,9 @@ class PointPicker {
   // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m);
   // false when p falls onto a corner's neighbourhood or too close to an existing site.
   bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
-  // The circumcenter itself (rule 1), placed; false if unusable.
-  Candidate circumcenter(const StarCell& cell, const Metric& m);
+  // The point itself (rule 1's circumcenter, rule 5's surface point), placed as by `place` with
+  // `scale` the cell's radius; not valid if unusable.
+  Candidate at(const Vec3& p, const Metric& m, double scale);
   Candidate pick_valid(const StarCell& cell, const Metric& m);
 
   long fallbacks() const { return fallbacks_; }

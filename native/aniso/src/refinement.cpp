@@ -1,6 +1,9 @@
 #include "refinement.h"
 
+#include "cavity_fill.h"
+
 #include <algorithm>
+#include <optional>
 #include <queue>
 #include <unordered_set>
 
@@ -42,7 +45,35 @@ class Refiner {
         cell.radius >= parameters_.sliver_min_radius)
       return 3;
     if (!stars_.consistent(cell.key) && cell.radius >= parameters_.inconsistency_min_radius) return 4;
+    if (off_surface_boundary_face(cell)) return 5;
     return 0;
+  }
+
+  // Rule 5: the patch point nearest to a face of `cell` that bounds the domain (just beyond it
+  // is outside Omega) without lying on a patch, i.e. the cell cuts across a concave part of the
+  // surface (a hole) or reaches over a thin wall. Inserting that point is the surface refinement
+  // of Delaunay meshing (a restricted facet's surface point): the faces there end up on patches.
+  std::optional<Vec3> off_surface_boundary_face(const StarCell& cell) const {
+    const Domain& domain = stars_.domain();
+    Vec3 p[4];
+    double longest = 0;
+    for (int i = 0; i < 4; ++i) p[i] = stars_.site(cell.key[i]).point;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (p[i] - p[j]).norm());
+    for (int opposite = 0; opposite < 4; ++opposite) {
+      int f[3], n = 0;
+      for (int i = 0; i < 4; ++i)
+        if (i != opposite) f[n++] = i;
+      Vec3 centroid = (p[f[0]] + p[f[1]] + p[f[2]]) / 3.0;
+      SurfacePoint nearest = domain.nearest_on_patches(centroid);
+      if (nearest.distance > longest) continue;  // far from the surface: an inner face
+      if (on_surface(stars_, cell.key[f[0]], cell.key[f[1]], cell.key[f[2]])) continue;
+      Vec3 normal = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
+      if (normal.dot(p[opposite] - p[f[0]]) > 0) normal = -normal;
+      Vec3 beyond = centroid + (1e-3 * longest / std::max(normal.norm(), 1e-300)) * normal;
+      if (!domain.inside(beyond)) return nearest.point;
+    }
+    return std::nullopt;
   }
 
   void push_star(int v) {
@@ -89,8 +120,10 @@ class Refiner {
       }
       // A copy: the look-ahead stars of Pick_valid append to the sites, which may reallocate.
       const Metric m = stars_.site(e.star).metric;
-      Candidate c = rule == 1 ? picker_.circumcenter(*cell, m) : Candidate();
-      if (!c.valid) c = picker_.pick_valid(*cell, m);
+      Candidate c;
+      if (rule == 1) c = picker_.at(cell->center, m, cell->radius);
+      if (rule == 5) c = picker_.at(*off_surface_boundary_face(*cell), m, cell->radius);
+      if (!c.valid && rule != 5) c = picker_.pick_valid(*cell, m);
       if (!c.valid) {
         ++report.abandoned;
         abandoned_.insert(abandoned_key(e.star, e.key));

@@ -5,6 +5,8 @@
 //   (3) sliver: rho_v(tau) <= rho0 and sigma_v(tau) < sigma0           -> Insert(Pick_valid)
 //       (also when the mean-ratio quality Q_v(tau) < quality0, see parameters.h)
 //   (4) inconsistency: tau in S_v but not in the star of another vertex -> Insert(Pick_valid)
+//   (5) surface conformity (not in the paper): a face of tau on the domain's boundary that is
+//       not on a patch (tau cuts across a concave part)  -> Insert(the nearest patch point)
 // over the restricted cells of every star, through one priority queue (rule, then larger
 // circumradius first) whose entries are checked again when popped.
 #include <functional>
@@ -17,7 +19,7 @@
 namespace aniso {
 
 struct RefinementReport {
-  long insertions[5] = {0, 0, 0, 0, 0};  // by rule (index 1..4)
+  long insertions[6] = {0, 0, 0, 0, 0, 0};  // by rule (index 1..5)
   long abandoned = 0;        // bad cells no usable refinement point was found for
   long pick_fallbacks = 0;   // Pick_valid returned a point with hits (no valid one in its tries)
   bool limit_reached = false;
