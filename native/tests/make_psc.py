@@ -2,7 +2,8 @@
 """Writes tagged PSC test inputs (MEDIT .mesh, README input format) for fcm-tet.
 
 Good parts: cube, long box, L-shaped prism (reflex crease), cylinder (closed circular creases and
-a seam crease with the side patch on both sides, tagged like FreeCAD's Part cylinder), wedge
+a seam crease with the side patch on both sides, tagged like FreeCAD's Part cylinder), washer
+(the cylinder with a bore: a concave curved patch), wedge
 (acute 30-degree crease), thin plate (creases closer than max-size).
 Bad parts: open, flipped, self-intersecting, untagged, untagged crease, truncated, NaN, bad index,
 negative count.  Usage: make_psc.py OUTDIR
@@ -196,6 +197,17 @@ def box_assembly(boxes, cell):
 def cylinder(radius, height, sectors=32, layers=4, rings=3):
     """FreeCAD's Part cylinder tags: Face1 side, Face2 top, Face3 bottom; Edge1 top circle,
     Edge2 seam (side patch on both sides), Edge3 bottom circle; Vertex1 top, Vertex2 bottom."""
+    return _revolved(radius, 0.0, height, sectors, layers, rings)
+
+
+def washer(radius, hole_radius, height, sectors=32, layers=4, rings=3):
+    """The cylinder with a coaxial hole (a concave curved patch, as a plate's bore): tags as the
+    cylinder, plus Face4 the hole's side, Edge4-6 its top circle, seam and bottom circle,
+    Vertex3-4 its seam ends."""
+    return _revolved(radius, hole_radius, height, sectors, layers, rings)
+
+
+def _revolved(radius, hole_radius, height, sectors, layers, rings):
     psc = Psc()
     angles = [2 * math.pi * k / sectors for k in range(sectors)]
 
@@ -203,26 +215,34 @@ def cylinder(radius, height, sectors=32, layers=4, rings=3):
         return [psc.vertex(r * math.cos(a), r * math.sin(a), z) for a in angles]
 
     zs = steps(0.0, height, layers)
-    side = [ring(radius, z) for z in zs]
-    for l in range(layers):
-        for k in range(sectors):
-            k1 = (k + 1) % sectors
-            psc.quad(side[l][k], side[l][k1], side[l + 1][k1], side[l + 1][k], 1)
+
+    def wall(r, patch, outward, first_crease, first_corner):
+        side = [ring(r, z) for z in zs]
+        for l in range(layers):
+            for k in range(sectors):
+                k1 = (k + 1) % sectors
+                q = [side[l][k], side[l][k1], side[l + 1][k1], side[l + 1][k]]
+                psc.quad(*(q if outward else q[::-1]), patch)
+        psc.crease(side[-1] + side[-1][:1], first_crease)
+        psc.crease([side[l][0] for l in range(layers + 1)], first_crease + 1)
+        psc.crease(side[0] + side[0][:1], first_crease + 2)
+        psc.corner(side[-1][0], first_corner)
+        psc.corner(side[0][0], first_corner + 1)
+
+    wall(radius, 1, True, 1, 1)
+    if hole_radius > 0:
+        wall(hole_radius, 4, False, 4, 3)
     for z, patch, up in ((height, 2, True), (0.0, 3, False)):
-        circles = [ring(radius * m / rings, z) for m in range(1, rings + 1)]
-        center = psc.vertex(0.0, 0.0, z)
+        radii = [hole_radius + (radius - hole_radius) * m / rings for m in range(rings + 1)]
+        circles = [ring(r, z) for r in radii[1:]] if hole_radius == 0 else [ring(r, z) for r in radii]
         for k in range(sectors):
             k1 = (k + 1) % sectors
-            tri = (center, circles[0][k], circles[0][k1])
-            psc.triangle(*(tri if up else tri[::-1]), patch)
-            for m in range(rings - 1):
+            if hole_radius == 0:
+                tri = (psc.vertex(0.0, 0.0, z), circles[0][k], circles[0][k1])
+                psc.triangle(*(tri if up else tri[::-1]), patch)
+            for m in range(len(circles) - 1):
                 q = [circles[m][k], circles[m + 1][k], circles[m + 1][k1], circles[m][k1]]
                 psc.quad(*(q if up else q[::-1]), patch)
-    psc.crease(side[-1] + side[-1][:1], 1)
-    psc.crease([side[l][0] for l in range(layers + 1)], 2)
-    psc.crease(side[0] + side[0][:1], 3)
-    psc.corner(side[-1][0], 1)
-    psc.corner(side[0][0], 2)
     return psc
 
 
@@ -297,6 +317,7 @@ def main(outdir):
         "l_prism": prism([(0.0, 0.0), (20.0, 0.0), (20.0, 10.0), (10.0, 10.0), (10.0, 20.0), (0.0, 20.0)],
                          10.0, 2.5).text(),
         "cylinder": cylinder(5.0, 10.0).text(),
+        "washer": washer(10.0, 5.0, 3.0, sectors=24, layers=2, rings=2).text(),
         "wedge": wedge(30.0, 10.0, 5.0).text(),
         "plate": box(20.0, 20.0, 1.0, 1.0).text(),
         # Multi-solid: two boxes sharing a face (creases with 3 patches), four boxes around one

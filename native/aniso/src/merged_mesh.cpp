@@ -65,11 +65,12 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
   const Domain& domain = stars.domain();
   std::vector<TetKey> cells = cells_to_output(stars, statistics);
   fill_cavities(stars, cells, statistics);
-  std::vector<int> new_id(stars.size(), -1);
+  std::vector<int> new_id(stars.size(), -1), site_of;
   fcm::MeditMesh mesh;
   auto id_of = [&](int site) {
     if (new_id[std::size_t(site)] < 0) {
       new_id[std::size_t(site)] = int(mesh.vertex_count());
+      site_of.push_back(site);
       const Site& s = stars.site(site);
       for (int k = 0; k < 3; ++k) mesh.points.push_back(s.point(k));
       mesh.point_refs.push_back(s.kind == SiteKind::corner ? s.feature : 0);
@@ -95,14 +96,14 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
     }
   }
   double off_surface = 0;
-  double diagonal = (domain.box_max() - domain.box_min()).norm();
   std::map<std::pair<int, int>, std::vector<int>> patches_of_edge;
   for (const auto& [sorted, entry] : faces) {
     if (entry.first != 1) continue;
     const auto& f = entry.second;
     Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
     SurfacePoint nearest = domain.nearest_on_patches(centroid);
-    if (nearest.distance > 1e-3 * diagonal) ++off_surface;
+    // The cavity fill's test, relative to the triangle's size: a chord of a curved patch is on it.
+    if (!on_surface(stars, site_of[std::size_t(f[0])], site_of[std::size_t(f[1])], site_of[std::size_t(f[2])])) ++off_surface;
     mesh.triangles.insert(mesh.triangles.end(), {f[0], f[1], f[2]});
     mesh.triangle_refs.push_back(nearest.feature);
     for (int i = 0; i < 3; ++i) {

@@ -25,6 +25,11 @@ aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-s
 # Delaunay cells of the cavity miss a hole face).
 aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
             --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
+# The washer (a bore: a concave curved patch, as issue 4's plate) at sizes 4, 4, 1 on its 3 mm
+# thickness: cells cutting across the bore left open cavities (volume 27 % short) until rule 5
+# put surface points under their boundary faces.
+aniso_check(aniso_washer_closed washer --args "--metric 0.0625,0,0,0.0625,0,1" --allow-inconsistent-stars
+            --expect-stat "cavities_unfilled=0")
 # Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not quite closed:
 # two triangulations of one curved-surface quad meet there (4 open boundary edges left of 42
 # after the second fill pass).
