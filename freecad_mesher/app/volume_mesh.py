@@ -8,6 +8,7 @@ import numpy as np
 from ..core.errors import MeshingError
 from ..core.quality import quality_report, signed_volumes
 from ..core.second_order import tet10_jacobians, tet_edges
+from .snap_repair import repaired_interior
 from .snapping import locate_boundary_vertices, project_onto_edge, project_onto_face, snapped_vertices
 
 # SMESH wants (n2-n1)x(n3-n1).(n4-n1) < 0; the native mesher writes positive tets. Swapping
@@ -52,6 +53,9 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
             f"were snapped onto {_faces_touching(native_mesh, tets[volumes <= 0])}; "
             f"choose a smaller max_size there"
         )
+    interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
+    points, repaired = repaired_interior(points, tets, interior, native_mesh.vertices)
+    native_stats["snap_repair_vertices"] = repaired
     quality = quality_report(points, tets)
     faces = native_mesh.triangles
     if element_order == "1st":

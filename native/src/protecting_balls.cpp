@@ -23,6 +23,10 @@ constexpr double kClearance = 0.9;      // keep 10 % distance from foreign featu
 constexpr double kMinimalOverlap = 1.02;  // r_a + r_b >= 1.02 chord
 constexpr double kCornerReach = 0.85;
 constexpr double kMaxReach = 0.95;  // a ball never reaches a neighbour's center (it would hide it)
+// A segment whose curve bows out more than this fraction of its length (a circular arc turning
+// more than about 45 degrees) is split whatever the facet distance allows: a quarter fillet left
+// as one chord fans its tets around the chord into slivers.
+constexpr double kMaxChordRatio = 0.1;
 constexpr double kGrading = 2.0;  // max length ratio of adjacent segments of a chain (halving: 2)
 
 // Length of the shorter neighbour of segment k (the chain wraps around when it is a loop
@@ -228,7 +232,7 @@ std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {
       double length = chain.arc[k + 1] - chain.arc[k];
       bool needed = length > segment_size(static_cast<int>(i), static_cast<int>(k)) * (1 + 1e-9) || length > kGrading * shortest_adjacent_segment(chain, k, !psc_.creases[i].has_corner_ends) * (1 + 1e-9) ||
                     a.radius + b.radius < kMinimalOverlap * distance(a.center, b.center) ||
-                    chord_error(static_cast<int>(i), static_cast<int>(k)) > max_chord_error_;
+                    chord_error(static_cast<int>(i), static_cast<int>(k)) > std::min(max_chord_error_, kMaxChordRatio * length);
       if (!needed) continue;
       if (can_split(static_cast<int>(i), static_cast<int>(k)))
         splits.emplace_back(static_cast<int>(i), static_cast<int>(k));

@@ -1,0 +1,65 @@
+"""Repair of what snapping costs: moving boundary nodes onto the CAD (sub-micrometre moves, the
+chord sagitta of the tessellation) can turn a tet the native mesher left at its 20-degree bound
+into one a little under it. Here the interior vertices of such tets are moved, by a seeded local
+search, until no tet is worse than the worst one the mesher itself made (or the budget ends).
+
+Interior vertices carry no tag and no CAD location, so moving them changes nothing a FEM
+constraint or a group sees; every accepted move keeps all tets of the vertex positively oriented.
+"""
+import numpy as np
+
+from ..core.quality import dihedral_angles, signed_volumes
+
+_STEPS = (0.2, 0.1, 0.05, 0.025)  # of the shortest edge at the vertex
+_TRIES_PER_STEP = 12
+_ROUNDS = 4
+
+
+def repaired_interior(points, tets, movable, native_points, seed=0):
+    """`points` with interior vertices moved so that, where possible, every tet's smallest
+    dihedral angle is at least the smallest one over `native_points` (the mesh before snapping).
+
+    movable: boolean mask of the vertices that may move (interior ones). Returns the new points
+    and the number of vertices moved."""
+    target = float(dihedral_angles(native_points, tets).min())
+    points = points.copy()
+    star_of = _stars(tets, len(points))
+    rng = np.random.default_rng(seed)
+    moved = set()
+    for _ in range(_ROUNDS):
+        worst = dihedral_angles(points, tets).min(axis=1)
+        bad = np.flatnonzero(worst < target)
+        if len(bad) == 0:
+            break
+        for vertex in sorted({int(v) for v in tets[bad].ravel() if movable[v]}):
+            star = tets[star_of[vertex]]
+            if _improve_vertex(points, vertex, star, rng):
+                moved.add(vertex)
+    return points, len(moved)
+
+
+def _improve_vertex(points, vertex, star, rng):
+    """Best of random moves of `vertex` raising its star's smallest dihedral angle; in place."""
+    original = points[vertex].copy()
+    best_angle = float(dihedral_angles(points, star).min())
+    best_position = original
+    others = np.unique(star[star != vertex])
+    shortest = float(np.min(np.linalg.norm(points[others] - original, axis=1)))
+    for step in _STEPS:
+        for direction in rng.normal(size=(_TRIES_PER_STEP, 3)):
+            points[vertex] = original + step * shortest * direction / np.linalg.norm(direction)
+            if np.any(signed_volumes(points, star) <= 0.0):
+                continue
+            angle = float(dihedral_angles(points, star).min())
+            if angle > best_angle:
+                best_angle, best_position = angle, points[vertex].copy()
+    points[vertex] = best_position
+    return best_position is not original
+
+
+def _stars(tets, vertex_count):
+    """For each vertex, the indices of the tets incident to it."""
+    order = np.argsort(tets.ravel(), kind="stable")
+    vertex_of_entry = tets.ravel()[order]
+    bounds = np.searchsorted(vertex_of_entry, np.arange(vertex_count + 1))
+    return [order[bounds[v]:bounds[v + 1]] // 4 for v in range(vertex_count)]
