@@ -27,7 +27,8 @@ import FreeCAD
 
 from ..core.errors import InvalidParameterError
 from ..core.metric import ConstantMetric, MetricField
-from .adaptation import DEFAULT_GRADATION, DEFAULT_RELATIVE_ERROR, RESULT_FIELDS, ResultMetric, result_metric
+from .adaptation import (DEFAULT_GRADATION, DEFAULT_RELATIVE_ERROR, DEFAULT_RESULT_FIELD, RESULT_FIELDS,
+                         ResultMetric, result_metric)
 
 MESH_OBJECT_TYPE = "FemMesher::InterleavedMesh"
 # FreeCAD 1.0 has a mesh base type with a built-in `Shape` link; 0.20 gets our own property.
@@ -154,7 +155,7 @@ def metric_argument(obj):
 
 
 def metric_from(label, source, sizes, path, result, relative_error=DEFAULT_RELATIVE_ERROR,
-                field=next(iter(RESULT_FIELDS)), gradation=DEFAULT_GRADATION):
+                field=DEFAULT_RESULT_FIELD, gradation=DEFAULT_GRADATION):
     """The `metric=` argument of one of METRIC_SOURCES, checked: a 3x3 tensor (nested lists,
     mm^-2) from three sizes in mm, the path of a .sol file, or a ResultMetric of the FEM result."""
     if source == "Constant sizes":
@@ -200,8 +201,7 @@ def store_algorithm(obj, algorithm, metric=None):
 def _store_metric(obj, metric):
     if isinstance(metric, (str, os.PathLike)):
         obj.MetricSource, obj.MetricFile = "MEDIT .sol file", os.fspath(metric)
-    elif result_metric(metric) is not None:
-        from_result = result_metric(metric)
+    elif (from_result := result_metric(metric)) is not None:
         obj.MetricSource, obj.MetricResult = "CalculiX result", from_result.result
         obj.MetricTargetError, obj.MetricResultField = from_result.relative_error, from_result.field
         obj.MetricGradation = from_result.gradation

@@ -22,27 +22,29 @@ def repaired_interior(points, tets, movable, native_points, seed=0):
     movable: boolean mask of the vertices that may move (interior ones). Returns the new points
     and the number of vertices moved."""
     target = float(dihedral_angles(native_points, tets).min())
+    bad = np.flatnonzero(dihedral_angles(points, tets).min(axis=1) < target)
+    if len(bad) == 0:  # the usual case: nothing to repair, nothing more to compute
+        return points, 0
     points = points.copy()
-    star_of = _stars(tets, len(points))
+    tets_of = _TetsOfVertex(tets)
     rng = np.random.default_rng(seed)
     moved = set()
     for _ in range(_ROUNDS):
-        worst = dihedral_angles(points, tets).min(axis=1)
-        bad = np.flatnonzero(worst < target)
+        for vertex in sorted({int(v) for v in tets[bad].ravel() if movable[v]}):
+            if _improve_vertex(points, vertex, tets[tets_of(vertex)], rng):
+                moved.add(vertex)
+        bad = np.flatnonzero(dihedral_angles(points, tets).min(axis=1) < target)
         if len(bad) == 0:
             break
-        for vertex in sorted({int(v) for v in tets[bad].ravel() if movable[v]}):
-            star = tets[star_of[vertex]]
-            if _improve_vertex(points, vertex, star, rng):
-                moved.add(vertex)
     return points, len(moved)
 
 
 def _improve_vertex(points, vertex, star, rng):
-    """Best of random moves of `vertex` raising its star's smallest dihedral angle; in place."""
+    """Best of random moves of `vertex` raising its star's smallest dihedral angle; in place.
+    True if it moved."""
     original = points[vertex].copy()
     best_angle = float(dihedral_angles(points, star).min())
-    best_position = original
+    best_position = None
     others = np.unique(star[star != vertex])
     shortest = float(np.min(np.linalg.norm(points[others] - original, axis=1)))
     for step in _STEPS:
@@ -53,13 +55,17 @@ def _improve_vertex(points, vertex, star, rng):
             angle = float(dihedral_angles(points, star).min())
             if angle > best_angle:
                 best_angle, best_position = angle, points[vertex].copy()
-    points[vertex] = best_position
-    return best_position is not original
+    points[vertex] = original if best_position is None else best_position
+    return best_position is not None
 
 
-def _stars(tets, vertex_count):
-    """For each vertex, the indices of the tets incident to it."""
-    order = np.argsort(tets.ravel(), kind="stable")
-    vertex_of_entry = tets.ravel()[order]
-    bounds = np.searchsorted(vertex_of_entry, np.arange(vertex_count + 1))
-    return [order[bounds[v]:bounds[v + 1]] // 4 for v in range(vertex_count)]
+class _TetsOfVertex:
+    """The indices of the tets incident to a vertex, from one sort of the connectivity."""
+
+    def __init__(self, tets):
+        self._order = np.argsort(tets.ravel(), kind="stable")
+        self._vertex_of_entry = tets.ravel()[self._order]
+
+    def __call__(self, vertex):
+        begin, end = np.searchsorted(self._vertex_of_entry, (vertex, vertex + 1))
+        return self._order[begin:end] // 4
