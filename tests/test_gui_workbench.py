@@ -186,7 +186,7 @@ def test_anisotropic_command_and_apply_mesh_along_the_metric(gui_run):
 
 
 def test_a_metric_from_a_result_without_a_mesh_is_refused_and_the_mesh_kept(gui_run):
-    assert_checks(gui_run, "anisotropic: a result metric shows its field and target error",
+    assert_checks(gui_run, "anisotropic: a result metric shows its field, target error and gradation",
                   "anisotropic: a metric from a result without a mesh is refused in the log with the API's message",
                   "anisotropic: the refusal keeps the mesh and the metric")
 

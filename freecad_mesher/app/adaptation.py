@@ -23,7 +23,10 @@ _C_3D = 9.0 / 32.0
 RESULT_FIELDS = {"von Mises stress": "vonMises", "displacement": "DisplacementLengths"}
 DEFAULT_RESULT_FIELD = "von Mises stress"
 DEFAULT_RELATIVE_ERROR = 0.05  # of the field's peak magnitude
-DEFAULT_GRADATION = 2.0
+# The size ratio allowed between nodes one unit of metric length apart: Mmg's default hgrad, and
+# below fcm-aniso's distortion bound (gamma0 = 1.5), which would otherwise refine every unit edge
+# of a graded zone again (measured on the plate with a hole: 10x too many vertices at 2.0).
+DEFAULT_GRADATION = 1.3
 
 
 def recovered_hessians(points, tets, values):
@@ -66,7 +69,7 @@ def metric_from_hessians(hessians, target_error, h_min, h_max):
 
 
 def graded(points, tets, metrics, gradation):
-    """Bound the size ratio between two mesh neighbours at distance d to (1 + (gradation - 1) d / h),
+    """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d,
     by intersecting each node's metric with its neighbours' grown ones (a few sweeps)."""
     if not gradation > 1.0:
         raise InvalidParameterError(f"gradation must exceed 1, got {gradation!r}")
@@ -77,7 +80,7 @@ def graded(points, tets, metrics, gradation):
             i, j = edges[:, a], edges[:, b]
             v = points[j] - points[i]
             length = np.sqrt(np.einsum("ni,nij,nj->n", v, metrics[i], v))
-            grown = metrics[i] / (1.0 + np.log(gradation) * length)[:, None, None] ** 2
+            grown = metrics[i] / (1.0 + (gradation - 1.0) * length)[:, None, None] ** 2
             # Keep, per principal direction of node j, the larger of its own and the grown size demand.
             values, vectors = np.linalg.eigh(metrics[j])
             demand = np.einsum("nji,njk,nki->ni", vectors, grown, vectors)
@@ -86,7 +89,7 @@ def graded(points, tets, metrics, gradation):
     return metrics
 
 
-def metric_from_result(points, tets, values, target_error, h_min, h_max, gradation=2.0):
+def metric_from_result(points, tets, values, target_error, h_min, h_max, gradation=DEFAULT_GRADATION):
     """The adapted metric field (a BackgroundMetric on the analysis mesh) for the nodal field."""
     points = np.asarray(points, dtype=float)
     tets = np.asarray(tets, dtype=np.int64)[:, :4]

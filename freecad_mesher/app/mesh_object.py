@@ -125,8 +125,8 @@ class InterleavedMeshProxy(StatelessProxy):
             "Interpolation error the metric from MetricResult aims at, as a fraction of the "
             "field's peak (sizes between MinSize and MaxSize)", DEFAULT_RELATIVE_ERROR)
         add("App::PropertyFloat", "MetricGradation", "Anisotropic metric",
-            "Largest growth of the size from MetricResult between neighbours, per unit length "
-            "in the metric (above 1)", DEFAULT_GRADATION)
+            "Largest ratio between the sizes from MetricResult at two points one unit of metric "
+            "length apart (above 1)", DEFAULT_GRADATION)
 
     def execute(self, obj):
         pass  # meshing runs on explicit request only

@@ -47,12 +47,13 @@ _FIELDS = (
     ("MetricResult", "metric_result", "link"),
     ("MetricResultField", "metric_result_field", "choice"),
     ("MetricTargetError", "metric_target_error", "float"),
+    ("MetricGradation", "metric_gradation", "float"),
 )
 # The metric widgets each source needs (each <widget>_label follows its widget).
 _METRIC_WIDGETS = {
     "Constant sizes": ("metric_size_x", "metric_size_y", "metric_size_z"),
     "MEDIT .sol file": ("metric_file", "metric_file_button"),
-    "CalculiX result": ("metric_result", "metric_result_field", "metric_target_error"),
+    "CalculiX result": ("metric_result", "metric_result_field", "metric_target_error", "metric_gradation"),
 }
 _AXES = ("x", "y", "z")
 
@@ -188,7 +189,7 @@ class MeshTaskPanel:
         if values["Algorithm"] == "Anisotropic":
             mesh_object.metric_from(self.obj.Label, values["MetricSource"], values["MetricSizes"],
                                     values["MetricFile"], values["MetricResult"], values["MetricTargetError"],
-                                    values["MetricResultField"], self.obj.MetricGradation)
+                                    values["MetricResultField"], values["MetricGradation"])
 
     # -- the anisotropic mode --------------------------------------------------------------
     def fill_results(self):

@@ -310,9 +310,10 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     source.setCurrentIndex(source.findText("CalculiX result"))
     results = panel.findChild(QtGui.QComboBox, "metric_result")
     results.setCurrentIndex(results.findData(result.Name))
-    driver.check("anisotropic: a result metric shows its field and target error",
+    driver.check("anisotropic: a result metric shows its field, target error and gradation",
                  panel.findChild(QtGui.QComboBox, "metric_result_field").isVisible()
                  and panel.findChild(QtGui.QDoubleSpinBox, "metric_target_error").isVisible()
+                 and panel.findChild(QtGui.QDoubleSpinBox, "metric_gradation").isVisible()
                  and not panel.findChild(QtGui.QWidget, "metric_size_x").isVisible(),
                  [panel.findChild(QtGui.QComboBox, "metric_result_field").currentText()])
     task_button(window, Buttons.Apply).click()
