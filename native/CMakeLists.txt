@@ -12,6 +12,7 @@ find_package(OpenMesh CONFIG REQUIRED)  # not CGAL's FindOpenMesh module
 
 # Geometry library: everything but the command line, so tests or bindings can link it.
 add_library(fcm_mesher STATIC
+  src/command_line.cpp
   src/medit_io.cpp
   src/psc.cpp
   src/psc_validation.cpp

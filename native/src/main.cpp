@@ -1,22 +1,17 @@
 // fcm-tet command line: the contract is native/README.md. Everything is caught here: user errors
 // become exit codes 2 or 3 with one ERROR line, anything else exit 1; nothing aborts.
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
-#include <new>
-#include <initializer_list>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "fcm/input_error.h"
+#include "fcm/command_line.h"
 #include "fcm/medit_mesh.h"
 #include "fcm/mesher.h"
 
 namespace {
 
-enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLimit = 4 };
+using namespace fcm::cli;
 
 const char* kUsage =
     "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--facet-distance E]\n"
@@ -27,40 +22,6 @@ const char* kUsage =
     "               [--local-sizes FILE]   (lines 'Solid|Face|Edge|Vertex INDEX SIZE')\n"
     "       fcm-tet --validate INPUT.mesh\n"
     "       fcm-tet --version\n";
-
-[[noreturn]] void parameter_error(const std::string& message) {
-  throw fcm::InputError(fcm::InputErrorKind::parameter, message);
-}
-
-// The value of an option taking one of a few names (--mode, --batches).
-template <typename Choice>
-Choice parse_choice(const std::string& option, const std::string& value,
-                    std::initializer_list<std::pair<const char*, Choice>> choices) {
-  std::string names;
-  std::size_t index = 0;
-  for (const auto& [name, choice] : choices) {
-    if (value == name) return choice;
-    names += index == 0 ? "" : index + 1 == choices.size() ? " or " : ", ";
-    names += name;
-    ++index;
-  }
-  parameter_error(option + " expects " + names + ", got '" + value + "'");
-}
-
-double parse_number(const std::string& option, const char* text) {
-  char* end = nullptr;
-  double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value))
-    parameter_error(option + " expects a number, got '" + text + "'");
-  return value;
-}
-
-long parse_integer(const std::string& option, const char* text) {
-  char* end = nullptr;
-  long value = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || value < 0) parameter_error(option + " expects a non-negative integer, got '" + text + "'");
-  return value;
-}
 
 struct CommandLine {
   bool version = false;
@@ -83,23 +44,20 @@ CommandLine parse(int argc, char** argv) {
     } else if (arg == "--validate") {
       cl.validate_only = true;
     } else if (arg == "--max-size") {
-      cl.parameters.max_size = parse_number(arg, value());
+      cl.parameters.max_size = parse_positive(arg, value());
       has_max_size = true;
-      if (cl.parameters.max_size <= 0) parameter_error("--max-size must be positive");
     } else if (arg == "--min-size") {
-      cl.parameters.min_size = parse_number(arg, value());
-      if (cl.parameters.min_size <= 0) parameter_error("--min-size must be positive");
+      cl.parameters.min_size = parse_positive(arg, value());
     } else if (arg == "--facet-distance") {
-      cl.parameters.facet_distance = parse_number(arg, value());
-      if (cl.parameters.facet_distance <= 0) parameter_error("--facet-distance must be positive");
+      cl.parameters.facet_distance = parse_positive(arg, value());
     } else if (arg == "--facet-radius-edge") {
       cl.parameters.facet_radius_edge = parse_number(arg, value());
     } else if (arg == "--radius-edge-ratio") {
       cl.parameters.radius_edge_ratio = parse_number(arg, value());
     } else if (arg == "--seed") {
-      cl.parameters.seed = static_cast<unsigned>(parse_integer(arg, value()));
+      cl.parameters.seed = static_cast<unsigned>(parse_count(arg, value()));
     } else if (arg == "--max-vertices") {
-      cl.parameters.max_vertices = parse_integer(arg, value());
+      cl.parameters.max_vertices = parse_count(arg, value());
     } else if (arg == "--mode") {
       cl.parameters.mode = parse_choice<fcm::MeshMode>(arg, value(), {{"refine", fcm::MeshMode::refine},
                                                        {"refine-then-optimize", fcm::MeshMode::refine_then_optimize},
@@ -108,9 +66,9 @@ CommandLine parse(int argc, char** argv) {
       cl.parameters.batches = parse_choice<fcm::BatchRule>(arg, value(), {{"half", fcm::BatchRule::half_vertex_count},
                                                           {"independent-sets", fcm::BatchRule::independent_sets}});
     } else if (arg == "--nodt-iterations") {
-      cl.parameters.nodt_iterations = static_cast<int>(parse_integer(arg, value()));
+      cl.parameters.nodt_iterations = static_cast<int>(parse_count(arg, value()));
     } else if (arg == "--perturbation-tries") {
-      cl.parameters.perturbation_tries = static_cast<int>(parse_integer(arg, value()));
+      cl.parameters.perturbation_tries = static_cast<int>(parse_count(arg, value()));
     } else if (arg == "--sliver-bound") {
       cl.parameters.sliver_bound = parse_number(arg, value());
     } else if (arg == "--lock-interval") {
@@ -140,31 +98,6 @@ CommandLine parse(int argc, char** argv) {
   return cl;
 }
 
-void print_progress(const std::string& phase, long done, long total, const std::string& text) {
-  std::printf("PROGRESS %s %ld %ld %s\n", phase.c_str(), done, total, text.c_str());
-  std::fflush(stdout);
-}
-
-void print_stats(const fcm::Statistics& stats, const char* status, const char* mode) {
-  std::printf("STATS {\"status\": \"%s\", \"mode\": \"%s\"", status, mode);
-  for (const auto& [name, value] : stats.entries()) {
-    if (value == std::floor(value) && std::abs(value) < 1e15)
-      std::printf(", \"%s\": %.0f", name.c_str(), value);
-    else
-      std::printf(", \"%s\": %.6g", name.c_str(), value);
-  }
-  std::printf("}\n");
-  std::fflush(stdout);
-}
-
-int report_error(const char* kind, const std::string& message, int code) {
-  std::string one_line = message;
-  for (char& c : one_line)
-    if (c == '\n') c = ' ';
-  std::fprintf(stderr, "ERROR %s: %s\n", kind, one_line.c_str());
-  return code;
-}
-
 int run(int argc, char** argv) {
   CommandLine cl = parse(argc, argv);
   if (cl.version) {
@@ -183,7 +116,7 @@ int run(int argc, char** argv) {
   print_progress("write", 0, 1, cl.files[1]);
   fcm::write_medit(cl.files[1], result.volume);
   bool limit = result.status == fcm::MeshStatus::limit_reached;
-  print_stats(result.statistics, limit ? "limit" : "success", fcm::mode_name(cl.parameters.mode));
+  print_stats(result.statistics, {{"status", limit ? "limit" : "success"}, {"mode", fcm::mode_name(cl.parameters.mode)}});
   if (limit)
     return report_error("limit", "--max-vertices " + std::to_string(cl.parameters.max_vertices) +
                                      " reached; the partial mesh was written", kLimit);
@@ -193,23 +126,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const fcm::InputError& e) {
-    switch (e.kind()) {
-      case fcm::InputErrorKind::geometry:
-        return report_error("geometry", e.what(), kGeometry);
-      case fcm::InputErrorKind::parameter:
-        return report_error("parameter", std::string(e.what()) + "\n" + kUsage, kParameters);
-      case fcm::InputErrorKind::file:
-        return report_error("file", e.what(), kParameters);
-    }
-  } catch (const std::bad_alloc&) {
-    return report_error("internal", "out of memory; try a larger --max-size or a smaller --max-vertices", kInternal);
-  } catch (const std::exception& e) {
-    return report_error("internal", e.what(), kInternal);
-  } catch (...) {
-    return report_error("internal", "unknown exception", kInternal);
-  }
-  return kInternal;
+  return guarded_main(kUsage, [&] { return run(argc, argv); });
 }

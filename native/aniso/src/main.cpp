@@ -1,16 +1,13 @@
 // fcm-aniso command line: the same exchange as fcm-tet (native/README.md: MEDIT in and out,
 // PROGRESS / STATS on stdout, one ERROR line on stderr, exit codes 0-4), plus the metric field.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
-#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "fcm/input_error.h"
+#include "fcm/command_line.h"
 #include "fcm/medit_mesh.h"
 #include "fcm/mesher.h"
 #include "initial_sampling.h"
@@ -21,7 +18,7 @@
 
 namespace {
 
-enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLimit = 4 };
+using namespace fcm::cli;
 
 const char* kUsage =
     "usage: fcm-aniso INPUT.mesh OUTPUT.mesh (--metric m11,m12,m13,m22,m23,m33 | --metric-sol BACKGROUND.mesh BACKGROUND.sol)\n"
@@ -30,26 +27,6 @@ const char* kUsage =
     "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F]\n"
     "                 [--crease-spacing L] [--seed N] [--max-vertices N]\n"
     "       fcm-aniso --version\n";
-
-[[noreturn]] void parameter_error(const std::string& message) {
-  throw fcm::InputError(fcm::InputErrorKind::parameter, message);
-}
-
-double parse_positive(const std::string& option, const char* text) {
-  char* end = nullptr;
-  double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value) || value <= 0)
-    parameter_error(option + " expects a positive number, got '" + text + "'");
-  return value;
-}
-
-long parse_count(const std::string& option, const char* text) {
-  char* end = nullptr;
-  long value = std::strtol(text, &end, 10);
-  if (end == text || *end != '\0' || value < 0)
-    parameter_error(option + " expects a non-negative integer, got '" + text + "'");
-  return value;
-}
 
 struct CommandLine {
   bool version = false;
@@ -89,11 +66,11 @@ CommandLine parse(int argc, char** argv) {
     else if (arg == "--crease-spacing") p.crease_spacing = parse_positive(arg, value());
     else if (arg == "--seed") p.seed = unsigned(parse_count(arg, value()));
     else if (arg == "--max-vertices") p.max_vertices = parse_count(arg, value());
-    else if (!arg.empty() && arg[0] == '-') parameter_error("unknown option " + arg + "\n" + kUsage);
+    else if (!arg.empty() && arg[0] == '-') parameter_error("unknown option " + arg);
     else cl.files.push_back(arg);
   }
   if (cl.version) return cl;
-  if (cl.files.size() != 2) parameter_error(std::string("expected INPUT.mesh OUTPUT.mesh\n") + kUsage);
+  if (cl.files.size() != 2) parameter_error("expected INPUT.mesh and OUTPUT.mesh");
   if (cl.constant_metric.empty() == cl.background_mesh.empty())
     parameter_error("give exactly one of --metric and --metric-sol");
   if (p.delta >= 1) parameter_error("--delta (picking ratio) must be below 1");
@@ -122,39 +99,23 @@ std::unique_ptr<aniso::MetricField> metric_field(const CommandLine& cl) {
   }
 }
 
-void progress_line(const std::string& phase, long done, long total, const std::string& text) {
-  std::printf("PROGRESS %s %ld %ld %s\n", phase.c_str(), done, std::max(done, total), text.c_str());
-  std::fflush(stdout);
-}
-
-void print_stats(const fcm::Statistics& statistics) {
-  std::printf("STATS {");
-  const char* separator = "";
-  for (const auto& [name, value] : statistics.entries()) {
-    std::printf("%s\"%s\": %.17g", separator, name.c_str(), value);
-    separator = ", ";
-  }
-  std::printf("}\n");
-  std::fflush(stdout);
-}
-
 int run(const CommandLine& cl) {
   using clock = std::chrono::steady_clock;
   auto started = clock::now();
-  progress_line("read", 0, 1, "reading " + cl.files[0]);
+  print_progress("read", 0, 1, "reading " + cl.files[0]);
   fcm::MeditMesh psc = fcm::read_medit(cl.files[0]);
-  progress_line("validate", 0, 1, "checking the PSC");
+  print_progress("validate", 0, 1, "checking the PSC");
   fcm::validate_psc(psc);
   auto field = metric_field(cl);
   aniso::Domain domain(psc);
   aniso::StarSet stars(domain, *field);
-  progress_line("initialize", 0, 1, "sampling corners and creases in the metric");
+  print_progress("initialize", 0, 1, "sampling corners and creases in the metric");
   aniso::add_initial_sites(stars, cl.parameters);
   stars.build_all_stars(nullptr);
   auto initialized = clock::now();
-  aniso::RefinementReport report = aniso::refine(stars, cl.parameters, progress_line);
+  aniso::RefinementReport report = aniso::refine(stars, cl.parameters, print_progress);
   auto refined = clock::now();
-  progress_line("output", 0, 1, "merging the consistent stars");
+  print_progress("output", 0, 1, "merging the consistent stars");
   fcm::Statistics statistics;
   statistics.set("status_limit", report.limit_reached ? 1 : 0);
   statistics.set("inconsistent_stars", double(stars.inconsistent_stars()));
@@ -168,7 +129,7 @@ int run(const CommandLine& cl) {
   statistics.set("pick_valid_fallbacks", double(report.pick_fallbacks));
   aniso::add_metric_statistics(mesh, *field, statistics);
   fcm::add_quality_statistics(mesh, statistics);
-  progress_line("write", 0, 1, "writing " + cl.files[1]);
+  print_progress("write", 0, 1, "writing " + cl.files[1]);
   fcm::write_medit(cl.files[1], mesh);
   auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   statistics.set("time_initialize", seconds(started, initialized));
@@ -176,9 +137,8 @@ int run(const CommandLine& cl) {
   statistics.set("time_total", seconds(started, clock::now()));
   print_stats(statistics);
   if (report.limit_reached) {
-    std::fprintf(stderr, "ERROR limit: --max-vertices %ld reached; the partial mesh was written\n",
-                 cl.parameters.max_vertices);
-    return kLimit;
+    return report_error("limit", "--max-vertices " + std::to_string(cl.parameters.max_vertices) +
+                                     " reached; the partial mesh was written", kLimit);
   }
   return kSuccess;
 }
@@ -186,23 +146,13 @@ int run(const CommandLine& cl) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return guarded_main(kUsage, [&] {
     CommandLine cl = parse(argc, argv);
     if (cl.version) {
       // The "fcm-tet" family prefix and exchange version are what core/native_runner checks.
       std::printf("fcm-aniso %s exchange=2\n", FCM_ANISO_VERSION);
-      return kSuccess;
+      return int(kSuccess);
     }
     return run(cl);
-  } catch (const fcm::InputError& error) {
-    bool geometry = error.kind() == fcm::InputErrorKind::geometry;
-    std::fprintf(stderr, "ERROR %s: %s\n", geometry ? "geometry" : "input", error.what());
-    return geometry ? kGeometry : kParameters;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "ERROR internal: out of memory\n");
-    return kInternal;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "ERROR internal: %s\n", error.what());
-    return kInternal;
-  }
+  });
 }
