@@ -11,24 +11,45 @@ constexpr std::size_t kMaxQueryCells = 64;
 constexpr double kMaxGridCells = double(1 << 21);
 // How much cell_box grows a cell, as a fraction of the cell size.
 constexpr double kCellMargin = 1e-3;
+// Cells are halved while a query next to the surface would get more candidates than this (a
+// tessellation much finer than the mesh size somewhere, as the 0.1 mm slot of the step capacitor
+// at max size 1.8: 26 % of its run went to filtering candidates).
+constexpr double kMaxMeanCandidates = 16;
 }  // namespace
 
 SurfaceGrid::SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbox_3& box, double cell_size) {
-  // Half a cell of border on each side: no triangle lies in a border cell's outer half.
   double extent[3];
   for (int axis = 0; axis < 3; ++axis) extent[axis] = box.max(axis) - box.min(axis);
-  cell_size_ = cell_size;
   auto cells_for = [&](double size) {
     double total = 1;
     for (int axis = 0; axis < 3; ++axis) total *= std::floor(extent[axis] / size) + 2;
     return total;
   };
-  while (cells_for(cell_size_) > kMaxGridCells) cell_size_ *= 1.25;
+  double size = cell_size;
+  while (cells_for(size) > kMaxGridCells) size *= 1.25;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> memberships = build(triangles, box, size);
+  while (cells_for(size / 2) <= kMaxGridCells && mean_candidates(memberships) > kMaxMeanCandidates) {
+    size /= 2;
+    memberships = build(triangles, box, size);
+  }
+  const std::size_t cell_count = std::size_t(counts_[0]) * counts_[1] * counts_[2];
+  cell_start_.assign(cell_count + 1, 0);
+  triangle_ids_.reserve(memberships.size());
+  for (const auto& [cell, t] : memberships) {
+    ++cell_start_[cell + 1];
+    triangle_ids_.push_back(t);
+  }
+  for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> SurfaceGrid::build(const std::vector<Triangle>& triangles,
+                                                                        const CGAL::Bbox_3& box, double cell_size) {
+  // Half a cell of border on each side: no triangle lies in a border cell's outer half.
+  cell_size_ = cell_size;
   for (int axis = 0; axis < 3; ++axis) {
     origin_[axis] = box.min(axis) - 0.5 * cell_size_;
-    counts_[axis] = static_cast<int>(std::floor(extent[axis] / cell_size_)) + 2;
+    counts_[axis] = static_cast<int>(std::floor((box.max(axis) - box.min(axis)) / cell_size_)) + 2;
   }
-
   const double margin = kCellMargin * cell_size_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> memberships;  // (cell, triangle)
   for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -44,14 +65,18 @@ SurfaceGrid::SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbo
         }
   }
   std::sort(memberships.begin(), memberships.end());
-  const std::size_t cell_count = std::size_t(counts_[0]) * counts_[1] * counts_[2];
-  cell_start_.assign(cell_count + 1, 0);
-  triangle_ids_.reserve(memberships.size());
-  for (const auto& [cell, t] : memberships) {
-    ++cell_start_[cell + 1];
-    triangle_ids_.push_back(t);
+  return memberships;
+}
+
+double SurfaceGrid::mean_candidates(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& memberships) {
+  // Sum over cells of count^2 / sum of counts: the candidates of a cell picked at a random triangle.
+  double squares = 0;
+  for (std::size_t begin = 0, end; begin < memberships.size(); begin = end) {
+    for (end = begin; end < memberships.size() && memberships[end].first == memberships[begin].first; ++end) {
+    }
+    squares += double(end - begin) * double(end - begin);
   }
-  for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+  return memberships.empty() ? 0 : squares / double(memberships.size());
 }
 
 void SurfaceGrid::cell_range(double lo, double hi, int axis, int& first, int& last) const {

@@ -6,6 +6,7 @@
 // boxes per query. The grid only selects candidates: the intersections themselves are computed as
 // the tree computes them, so both give the same hits.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "geometry_types.h"
@@ -14,7 +15,8 @@ namespace fcm {
 
 class SurfaceGrid {
  public:
-  // Cells of about `cell_size` over `box` (grown when the grid would be too large).
+  // Cells of about `cell_size` over `box` (grown when the grid would be too large, halved where
+  // the triangles are so much finer that a cell would list too many of them).
   SurfaceGrid(const std::vector<Triangle>& triangles, const CGAL::Bbox_3& box, double cell_size);
 
   // Indices of the triangles that may meet `s`, a triangle once per cell it shares with `s` (the
@@ -23,6 +25,10 @@ class SurfaceGrid {
   bool candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const;
 
  private:
+  // Sets the grid's frame for `cell_size` and returns the sorted (cell, triangle) memberships.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> build(const std::vector<Triangle>& triangles,
+                                                             const CGAL::Bbox_3& box, double cell_size);
+  static double mean_candidates(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& memberships);
   // Index range [first, last] of the cells along one axis that `lo`..`hi` can touch.
   void cell_range(double lo, double hi, int axis, int& first, int& last) const;
   std::size_t cell_index(int i, int j, int k) const;
