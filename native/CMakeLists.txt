@@ -15,6 +15,7 @@ add_library(fcm_mesher STATIC
   src/medit_io.cpp
   src/psc.cpp
   src/psc_validation.cpp
+  src/input_angles.cpp
   src/aabb_domain.cpp
   src/surface_grid.cpp
   src/protecting_balls.cpp

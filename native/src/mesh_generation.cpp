@@ -8,6 +8,7 @@
 #include "criteria.h"
 #include "fcm/mesher.h"
 #include "initialization.h"
+#include "input_angles.h"
 #include "locking.h"
 #include "nodt.h"
 #include "sliver_perturbation.h"
@@ -104,6 +105,11 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   stats.set("psc_creases", static_cast<double>(psc.creases.size()));
   stats.set("psc_corners", static_cast<double>(psc.corners.size()));
   stats.set("psc_subdomains", static_cast<double>(psc.subdomain_count()));
+  const InputAngles input_angles = smallest_input_angles(psc);
+  stats.set("psc_min_crease_angle", input_angles.crease_angle);
+  stats.set("psc_min_crease_angle_edge", input_angles.crease);
+  stats.set("psc_min_corner_angle", input_angles.corner_angle);
+  stats.set("psc_min_corner_angle_vertex", input_angles.corner);
   SizeField sizes(psc, parameters.max_size, parameters.local_sizes);
   // The min-size guard follows the finest region unless it was given.
   if (default_min_size) parameters.min_size = sizes.smallest() / 50;

@@ -28,6 +28,10 @@ fcm_check(quality_cylinder cylinder --args "--max-size 2" --expect-stat "boundar
           --expect-stat "min_dihedral>=20")
 fcm_check(quality_wedge30 wedge --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=20")
 fcm_check(quality_plate plate --args "--max-size 2" --expect-stat "boundary_caps=0" --expect-stat "min_dihedral>=20")
+# The input's own angle bounds (input_angles.h): the 30-degree crease and the 30-degree cap corner.
+fcm_check(input_angles_wedge wedge --args "--max-size 2 --mode refine" --expect-stat "psc_min_crease_angle>=29.99"
+          --expect-stat "psc_min_crease_angle<=30.01" --expect-stat "psc_min_corner_angle>=29.99"
+          --expect-stat "psc_min_corner_angle<=30.01")
 fcm_check(mode_independent_sets cylinder --args "--max-size 2 --batches independent-sets"
           --expect-stat "boundary_caps=0" --expect-stat "independent_sets>=2" --expect-stat "min_dihedral>=20")
 fcm_check(bad_batches cube --args "--max-size 2 --batches all" --expect-exit 3 --expect-message "batches expects")

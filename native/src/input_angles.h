@@ -1,0 +1,26 @@
+#pragma once
+// The smallest angles of the input surface, which bound what any conforming mesh of it can reach
+// (paper 3: the method does not handle creases subtending small angles):
+//   - at a crease, the interior dihedral angle of the solid between its two patches: every mesh
+//     edge on that crease has tets whose dihedral angles there add up to about this angle, so the
+//     mesh's smallest dihedral angle is at most the input's smallest crease angle;
+//   - at a corner, the angle of a patch between two creases (a cusp where a circle is tangent to
+//     a line is nearly 0): every boundary triangle of that patch at the corner has an angle at
+//     most this, and the facet criteria can only be met by refining towards the corner until the
+//     min-size guard stops.
+// Measured on the tessellation, so a crease between curved patches reads a little wider or
+// narrower than the CAD angle (chords).
+#include "psc.h"
+
+namespace fcm {
+
+struct InputAngles {
+  double crease_angle = 180;  // degrees, smallest interior dihedral angle at a crease segment
+  int crease = 0;             // its crease id (0: no crease)
+  double corner_angle = 360;  // degrees, smallest angle of a patch at a corner between two creases
+  int corner = 0;             // its B-rep vertex index (0: no corner)
+};
+
+InputAngles smallest_input_angles(const Psc& psc);
+
+}  // namespace fcm
