@@ -238,7 +238,23 @@ def _summary(env, runs):
                 "" if key == "ours" or not ratios else f"{statistics.median(ratios):.2f}",
                 "" if key == "ours" or not cpu_ratios else f"{statistics.median(cpu_ratios):.2f}",
                 f"{statistics.median(r['peak_rss_mib'] for r in ok):.0f}"]) + " |")
-    return lines
+    return lines + _input_angle_bounds(runs)
+
+
+def _input_angle_bounds(runs, target=20.0):
+    """Parts whose own surface has a crease angle under `target` (fcm-tet's psc_min_crease_angle,
+    on the tessellation): no conforming mesh of them reaches it, whatever the mesher."""
+    bounds = {}
+    for r in runs:
+        stats = r.get("native_stats") or {}
+        if r["mesher"] == "ours" and stats.get("psc_min_crease_angle", 180) < target:
+            bounds[r["part"]] = (stats["psc_min_crease_angle"], int(stats["psc_min_crease_angle_edge"]))
+    if not bounds:
+        return []
+    return ["", f"Parts whose input has a crease angle under {target:g} degrees (the interior dihedral angle of "
+            "the solid there, on the tessellation): the tets on that crease share it, so no mesher's smallest "
+            "dihedral angle can exceed it: " + "; ".join(
+                f"{part} {angle:.2f} (Edge{edge})" for part, (angle, edge) in sorted(bounds.items())) + "."]
 
 
 def _histograms(folder, runs):
