@@ -243,7 +243,8 @@ def _summary(env, runs):
 
 def _input_angle_bounds(runs, target=20.0):
     """Parts whose own surface has a crease angle under `target` (fcm-tet's psc_min_crease_angle,
-    on the tessellation): no conforming mesh of them reaches it, whatever the mesher."""
+    on the tessellation): the tets on such a crease share that angle (on curved patches, give or take
+    what the mesh's chords add), whatever the mesher."""
     bounds = {}
     for r in runs:
         stats = r.get("native_stats") or {}
@@ -253,7 +254,7 @@ def _input_angle_bounds(runs, target=20.0):
         return []
     return ["", f"Parts whose input has a crease angle under {target:g} degrees (the interior dihedral angle of "
             "the solid there, on the tessellation): the tets on that crease share it, so no mesher's smallest "
-            "dihedral angle can exceed it: " + "; ".join(
+            "dihedral angle exceeds it by more than what the chords of a curved patch there add: " + "; ".join(
                 f"{part} {angle:.2f} (Edge{edge})" for part, (angle, edge) in sorted(bounds.items())) + "."]
 
 

@@ -1,9 +1,10 @@
 #pragma once
 // The smallest angles of the input surface, which bound what any conforming mesh of it can reach
 // (paper 3: the method does not handle creases subtending small angles):
-//   - at a crease, the interior dihedral angle of the solid between its two patches: every mesh
-//     edge on that crease has tets whose dihedral angles there add up to about this angle, so the
-//     mesh's smallest dihedral angle is at most the input's smallest crease angle;
+//   - at a crease, the interior dihedral angle of the solid between its two patches: the tets on a
+//     mesh edge of that crease have dihedral angles there adding up to the angle between its two
+//     boundary triangles, which is this angle on planar patches (a curved patch's chords make it
+//     wider or narrower by about chord width / 2 radius), so it bounds the mesh's smallest angle;
 //   - at a corner, the angle of a patch between two creases (a cusp where a circle is tangent to
 //     a line is nearly 0): every boundary triangle of that patch at the corner has an angle at
 //     most this, and the facet criteria can only be met by refining towards the corner until the
