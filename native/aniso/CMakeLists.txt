@@ -20,6 +20,8 @@ add_executable(fcm-aniso
   src/refinement.cpp
   src/merged_mesh.cpp
   src/cavity_fill.cpp
+  src/metric_smoothing.cpp
+  src/metric_flips.cpp
 )
 target_compile_definitions(fcm-aniso PRIVATE FCM_ANISO_VERSION="${PROJECT_VERSION}"
                            CGAL_DISABLE_ROUNDING_MATH_CHECK)

@@ -13,6 +13,8 @@
 #include "initial_sampling.h"
 #include "merged_mesh.h"
 #include "metric_field.h"
+#include "metric_flips.h"
+#include "metric_smoothing.h"
 #include "refinement.h"
 #include "star_set.h"
 
@@ -25,7 +27,7 @@ const char* kUsage =
     "                 [--alpha0 R] [--gamma0 G] [--rho0 R] [--sigma0 S] [--quality0 Q] [--sliver-min-radius R]\n"
     "                 [--inconsistency-min-radius R] [--delta D] [--beta B]\n"
     "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F]\n"
-    "                 [--crease-spacing L] [--seed N] [--max-vertices N]\n"
+    "                 [--crease-spacing L] [--seed N] [--max-vertices N] [--optimization-rounds N]\n"
     "       fcm-aniso --version\n";
 
 struct CommandLine {
@@ -66,6 +68,7 @@ CommandLine parse(int argc, char** argv) {
     else if (arg == "--crease-spacing") p.crease_spacing = parse_positive(arg, value());
     else if (arg == "--seed") p.seed = unsigned(parse_count(arg, value()));
     else if (arg == "--max-vertices") p.max_vertices = parse_count(arg, value());
+    else if (arg == "--optimization-rounds") p.optimization_rounds = int(parse_count(arg, value()));
     else if (!arg.empty() && arg[0] == '-') parameter_error("unknown option " + arg);
     else cl.files.push_back(arg);
   }
@@ -121,6 +124,14 @@ int run(const CommandLine& cl) {
   statistics.set("inconsistent_stars", double(stars.inconsistent_stars()));
   statistics.set("sites", double(stars.size()));
   fcm::MeditMesh mesh = aniso::merged_mesh(stars, statistics);
+  long flips = 0, moves = 0;
+  for (int round = 0; round < cl.parameters.optimization_rounds; ++round) {
+    print_progress("optimize", round, cl.parameters.optimization_rounds, "flips and smoothing in the metric");
+    flips += aniso::flip_in_metric(mesh, *field, 3);
+    moves += aniso::smooth_in_metric(mesh, *field, 2);
+  }
+  statistics.set("optimization_flips", double(flips));
+  statistics.set("optimization_moves", double(moves));
   statistics.set("vertices", double(mesh.vertex_count()));
   statistics.set("tets", double(mesh.tetrahedron_count()));
   for (int rule = 1; rule <= 5; ++rule)

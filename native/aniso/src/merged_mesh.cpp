@@ -1,6 +1,7 @@
 #include "merged_mesh.h"
 
 #include "cavity_fill.h"
+#include "metric_optimization.h"
 
 #include <algorithm>
 #include <cmath>
@@ -138,22 +139,16 @@ void add_metric_statistics(const fcm::MeditMesh& mesh, const MetricField& field,
   std::set<std::pair<int, int>> edges;
   double q_min = 1e300, q_sum = 0;
   long q_under = 0;
-  const double regular_volume = 1.0 / (6.0 * std::sqrt(2.0));
   for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t) {
     const int* v = &mesh.tetrahedra[4 * t];
-    int largest = v[0];
+    Vec3 p[4];
+    const Metric* m[4];
     for (int i = 0; i < 4; ++i) {
-      if (metric[std::size_t(v[i])].determinant() > metric[std::size_t(largest)].determinant()) largest = v[i];
+      p[i] = point_of(mesh, v[i]);
+      m[i] = &metric[std::size_t(v[i])];
       for (int j = i + 1; j < 4; ++j) edges.insert({std::min(v[i], v[j]), std::max(v[i], v[j])});
     }
-    const Metric& m = metric[std::size_t(largest)];
-    Vec3 p[4];
-    for (int i = 0; i < 4; ++i) p[i] = point_of(mesh, v[i]);
-    double volume = std::abs((p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0])) / 6.0 * std::sqrt(m.determinant());
-    double mean_square = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) mean_square += std::pow(m.length(p[j] - p[i]), 2) / 6.0;
-    double q = std::pow(volume / regular_volume, 2.0 / 3.0) / mean_square;
+    double q = quality_in_metric(p, m);
     q_min = std::min(q_min, q);
     q_sum += q;
     if (q < 0.49) ++q_under;

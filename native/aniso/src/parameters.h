@@ -29,6 +29,8 @@ struct Parameters {
   double crease_spacing = 1.0;  // metric length between the initial crease samples
   unsigned seed = 0;
   long max_vertices = 2000000;
+  int optimization_rounds = 3;  // rounds of flips (metric_flips.h) and smoothing (metric_smoothing.h)
+                                // of the merged mesh; 0: the merged stars as they are
 };
 
 }  // namespace aniso

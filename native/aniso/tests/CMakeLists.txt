@@ -14,17 +14,21 @@ endfunction()
 aniso_check(aniso_cube_isotropic cube --args "--metric 0.25,0,0,0.25,0,0.25 --sliver-min-radius 0.5"
             --expect-stat "metric_quality_min>=0.3")
 aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
-            --expect-stat "metric_edge_share_in_range>=0.85")
+            --expect-stat "metric_edge_share_in_range>=0.95" --expect-stat "metric_quality_min>=0.4")
 # A graded field (cube-linear's 5:1 grading in z, see check_aniso.py): the stars disagree at the
 # end (hundreds of inconsistent stars) and the merge must still close every cavity.
-# Cells under quality 0.2 are refilled the same way (0.09 without that pass).
+# Cells under quality 0.2 are refilled the same way (0.09 without that pass); flips and smoothing
+# of the merged mesh (metric_flips.h, metric_smoothing.h) then lift the worst from 0.21 to 0.46.
 aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
-            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.4")
 # The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
 # inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
 # Delaunay cells of the cavity miss a hole face).
 aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" --allow-inconsistent-stars
-            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.2")
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.4")
+# Without the optimization of the merged mesh the same prism keeps cells under 0.25.
+aniso_check(aniso_l_prism_unoptimized l_prism --args "--metric 0.25,0,0,0.25,0,0.25 --optimization-rounds 0"
+            --allow-inconsistent-stars --expect-stat "metric_quality_min<=0.25")
 # The washer (a bore: a concave curved patch, as issue 4's plate) at sizes 4, 4, 1 on its 3 mm
 # thickness: cells cutting across the bore left open cavities (volume 27 % short) until rule 5
 # put surface points under their boundary faces.
