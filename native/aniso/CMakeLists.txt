@@ -22,6 +22,7 @@ add_executable(fcm-aniso
   src/cavity_fill.cpp
   src/metric_smoothing.cpp
   src/metric_flips.cpp
+  src/metric_collapse.cpp
 )
 target_compile_definitions(fcm-aniso PRIVATE FCM_ANISO_VERSION="${PROJECT_VERSION}"
                            CGAL_DISABLE_ROUNDING_MATH_CHECK)

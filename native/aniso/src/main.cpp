@@ -13,6 +13,7 @@
 #include "initial_sampling.h"
 #include "merged_mesh.h"
 #include "metric_field.h"
+#include "metric_collapse.h"
 #include "metric_flips.h"
 #include "metric_smoothing.h"
 #include "refinement.h"
@@ -124,12 +125,14 @@ int run(const CommandLine& cl) {
   statistics.set("inconsistent_stars", double(stars.inconsistent_stars()));
   statistics.set("sites", double(stars.size()));
   fcm::MeditMesh mesh = aniso::merged_mesh(stars, statistics);
-  long flips = 0, moves = 0;
+  long collapses = 0, flips = 0, moves = 0;
   for (int round = 0; round < cl.parameters.optimization_rounds; ++round) {
-    print_progress("optimize", round, cl.parameters.optimization_rounds, "flips and smoothing in the metric");
+    print_progress("optimize", round, cl.parameters.optimization_rounds, "collapses, flips and smoothing in the metric");
+    collapses += aniso::collapse_short_edges(mesh, *field, 2);
     flips += aniso::flip_in_metric(mesh, *field, 3);
     moves += aniso::smooth_in_metric(mesh, *field, 2);
   }
+  statistics.set("optimization_collapses", double(collapses));
   statistics.set("optimization_flips", double(flips));
   statistics.set("optimization_moves", double(moves));
   statistics.set("vertices", double(mesh.vertex_count()));

@@ -18,9 +18,11 @@ aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
 # A graded field (cube-linear's 5:1 grading in z, see check_aniso.py): the stars disagree at the
 # end (hundreds of inconsistent stars) and the merge must still close every cavity.
 # Cells under quality 0.2 are refilled the same way (0.09 without that pass); flips and smoothing
-# of the merged mesh (metric_flips.h, metric_smoothing.h) then lift the worst from 0.21 to 0.46.
+# of the merged mesh (metric_collapse.h, metric_flips.h, metric_smoothing.h) lift the worst from
+# 0.21 to 0.46.
 aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
-            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.4")
+            --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.4"
+            --expect-stat "optimization_collapses>=1" --expect-stat "optimization_flips>=1")
 # The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
 # inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
 # Delaunay cells of the cavity miss a hole face).
