@@ -58,9 +58,9 @@ void Refinement::enqueue_all() {
   }
 }
 
-bool Refinement::insert(const SteinerPoint& steiner) {
+bool Refinement::insert(const SteinerPoint& steiner, CellHandle source) {
   fresh_.clear();
-  if (rd_.insert(WeightedPoint(steiner.point, 0), steiner.info, fresh_) == VertexHandle()) {
+  if (rd_.insert(WeightedPoint(steiner.point, 0), steiner.info, fresh_, source) == VertexHandle()) {
     ++skipped_guard_;
     return false;
   }
@@ -88,10 +88,10 @@ bool Refinement::reprotect(const std::vector<int>& changed_balls) {
   return true;
 }
 
-bool Refinement::apply(const SteinerPoint& steiner) {
+bool Refinement::apply(const SteinerPoint& steiner, CellHandle source) {
   switch (steiner.action) {
     case SteinerAction::insert:
-      return insert(steiner);
+      return insert(steiner, source);
     case SteinerAction::refine_protection:
       if (reprotect(protection_.refine_around(steiner.ball))) return true;
       ++skipped_protection_guard_;
@@ -116,7 +116,7 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
       ++skipped_guard_;
       continue;
     }
-    apply(cell_steiner_point(rd_, criteria_, c));
+    apply(cell_steiner_point(rd_, criteria_, c), c);
   }
   long cleanup = 0;
   MeshStatus status = run(0, cleanup);
@@ -136,7 +136,7 @@ void Refinement::process(const Task& task) {
     if (!c->info().inside || !assess_cell(rd_, criteria_, c).bad()) return;
     steiner = cell_steiner_point(rd_, criteria_, c);
   }
-  bool changed = apply(steiner);
+  bool changed = apply(steiner, c);
   // A redirected point (encroached facet, protection) may leave the element in place: requeue it.
   if (changed && c->info().id == task.cell_id) {
     if (task.facet >= 0)

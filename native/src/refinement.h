@@ -58,13 +58,15 @@ class Refinement {
   void consider_facet(CellHandle c, int i);
   void consider_cell(CellHandle c);
   void process(const Task& task);
-  bool apply(const SteinerPoint& steiner);  // inserts or reprotects; true if the mesh changed
+  // Inserts or reprotects; true if the mesh changed. `source`: the live cell the point comes from,
+  // where locating it starts (the last change can be far away).
+  bool apply(const SteinerPoint& steiner, CellHandle source = CellHandle());
   long insert_independent_set();  // returns how many points (or protection changes) it made
   void repair_all_crease_edges();
   // Adds a Steiner point to the independent set (or refines the protection at once).
   void select(const SteinerPoint& steiner);
   void report_progress();
-  bool insert(const SteinerPoint& steiner);  // false if the point was hidden or a duplicate
+  bool insert(const SteinerPoint& steiner, CellHandle source = CellHandle());  // false if hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
   // Splits the protection where two consecutive balls are not joined by an edge; true if it did.

@@ -13,17 +13,21 @@ RestrictedDelaunay::RestrictedDelaunay(const AabbDomain& domain) : domain_(domai
   duplicate_tolerance2_ = 1e-20 * diagonal2;
 }
 
-VertexHandle RestrictedDelaunay::insert(const WeightedPoint& p, VertexInfo info, std::vector<CellHandle>& fresh) {
+VertexHandle RestrictedDelaunay::insert(const WeightedPoint& p, VertexInfo info, std::vector<CellHandle>& fresh,
+                                        CellHandle near) {
   std::size_t before = tr_.number_of_vertices();
   int dimension_before = tr_.dimension();
   VertexHandle v;
   if (dimension_before == 3) {
     RegularTriangulation::Locate_type lt;
     int li, lj;
-    CellHandle c = tr_.locate(p, lt, li, lj, hint_);
-    if (lt == RegularTriangulation::VERTEX || tr_.side_of_power_sphere(c, p) != CGAL::ON_BOUNDED_SIDE)
+    CellHandle c = tr_.locate(p, lt, li, lj, near != CellHandle() ? near : hint_);
+    if (lt == RegularTriangulation::VERTEX || tr_.side_of_power_sphere(c, p) != CGAL::ON_BOUNDED_SIDE) {
+      flush_unfilled();
       return VertexHandle();  // duplicate or hidden
+    }
     mark_destroyed_cells(p, c);
+    flush_unfilled();  // before CGAL reuses the memory of the cells it destroys
     v = tr_.insert(p, lt, c, li, lj);
   } else {
     v = tr_.insert(p, hint_);
@@ -53,12 +57,22 @@ void RestrictedDelaunay::mark_destroyed_cells(const WeightedPoint& p, CellHandle
 }
 
 void RestrictedDelaunay::remove(VertexHandle v, std::vector<CellHandle>& fresh) {
+  std::size_t first = fresh.size();
+  remove_for_insert(v, fresh);
+  unfilled_.clear();
+  compute_caches(fresh.begin() + first, fresh.end());
+}
+
+void RestrictedDelaunay::remove_for_insert(VertexHandle v, std::vector<CellHandle>& fresh) {
+  flush_unfilled();
   dying_.clear();
   tr_.incident_cells(v, std::back_inserter(dying_));
   for (CellHandle c : dying_) c->info().id = 0;
   std::size_t first = fresh.size();
   tr_.remove_and_give_new_cells(v, std::back_inserter(fresh));
-  fill_caches(fresh.begin() + first, fresh.end());
+  label_cells(fresh.begin() + first, fresh.end());
+  unfilled_.assign(fresh.begin() + first, fresh.end());
+  first_unfilled_id_ = unfilled_.empty() ? UINT64_MAX : unfilled_.front()->info().id;
   hint_ = fresh.size() > first ? fresh[first] : tr_.infinite_cell();
 }
 
@@ -97,6 +111,102 @@ bool RestrictedDelaunay::move_in_place(VertexHandle v, const Point& p, std::vect
   return true;
 }
 
+void RestrictedDelaunay::record_cells(const std::vector<CellHandle>& cells, VertexHandle relocated,
+                                      std::vector<CellRecord>& records) const {
+  for (CellHandle c : cells) {
+    CellRecord r;
+    for (int k = 0; k < 4; ++k) {
+      r.vertices[k] = c->vertex(k) == relocated ? VertexHandle() : c->vertex(k);
+      r.neighbors[k] = c->neighbor(k);
+      r.mirrors[k] = c->neighbor(k)->index(c);
+    }
+    records.push_back(r);
+  }
+}
+
+bool RestrictedDelaunay::restore_cells(VertexHandle moved, const WeightedPoint& origin, VertexInfo info,
+                                       const std::vector<CellRecord>& records, const std::vector<CellHandle>& created,
+                                       std::vector<CellHandle>& fresh) {
+  auto less = [](CellHandle a, CellHandle b) { return &*a < &*b; };
+  created_sorted_.assign(created.begin(), created.end());
+  std::sort(created_sorted_.begin(), created_sorted_.end(), less);
+  auto is_created = [&](CellHandle c) {
+    return std::binary_search(created_sorted_.begin(), created_sorted_.end(), c, less);
+  };
+  // The facets of the records by their vertices: a pair lies inside the region, a single one on
+  // its border, where it must face a kept cell that faces a created one.
+  struct RecordFacet {
+    std::array<const void*, 3> key;
+    int record, facet;
+  };
+  thread_local std::vector<RecordFacet> facets;
+  facets.clear();
+  auto vertex_of = [&](const CellRecord& r, int k) { return r.vertices[k] == VertexHandle() ? moved : r.vertices[k]; };
+  for (std::size_t r = 0; r < records.size(); ++r)
+    for (int i = 0; i < 4; ++i) {
+      RecordFacet f{{}, static_cast<int>(r), i};
+      for (int k = 1; k < 4; ++k) {
+        VertexHandle u = vertex_of(records[r], (i + k) % 4);
+        if (u == tr_.infinite_vertex()) return false;
+        f.key[k - 1] = &*u;
+      }
+      std::sort(f.key.begin(), f.key.end());
+      facets.push_back(f);
+    }
+  std::sort(facets.begin(), facets.end(), [](const RecordFacet& a, const RecordFacet& b) { return a.key < b.key; });
+  std::size_t border = 0;
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    bool paired = (k + 1 < facets.size() && facets[k + 1].key == facets[k].key) || (k > 0 && facets[k - 1].key == facets[k].key);
+    if (k + 2 < facets.size() && facets[k + 2].key == facets[k].key) return false;
+    if (paired) continue;
+    const CellRecord& r = records[facets[k].record];
+    CellHandle n = r.neighbors[facets[k].facet];
+    if (is_created(n) || !is_created(n->neighbor(r.mirrors[facets[k].facet]))) return false;
+    ++border;
+  }
+  std::size_t created_border = 0;
+  for (CellHandle c : created) {
+    if (tr_.is_infinite(c)) return false;
+    for (int i = 0; i < 4; ++i) created_border += !is_created(c->neighbor(i));
+  }
+  if (border != created_border) return false;
+
+  Tds& tds = tr_.tds();
+  for (CellHandle c : created) c->info().id = 0;  // destroyed (see mark_destroyed_cells)
+  for (CellHandle c : created) tds.delete_cell(c);
+  moved->set_point(origin);
+  restored_.clear();
+  for (const CellRecord& r : records)
+    restored_.push_back(tds.create_cell(vertex_of(r, 0), vertex_of(r, 1), vertex_of(r, 2), vertex_of(r, 3)));
+  for (std::size_t k = 0; k < facets.size(); ++k) {
+    const RecordFacet& f = facets[k];
+    CellHandle c = restored_[f.record];
+    if (k + 1 < facets.size() && facets[k + 1].key == f.key) {
+      const RecordFacet& g = facets[k + 1];
+      c->set_neighbor(f.facet, restored_[g.record]);
+      restored_[g.record]->set_neighbor(g.facet, c);
+      ++k;
+    } else {
+      const CellRecord& r = records[f.record];
+      c->set_neighbor(f.facet, r.neighbors[f.facet]);
+      r.neighbors[f.facet]->set_neighbor(r.mirrors[f.facet], c);
+    }
+  }
+  // As a removal of `moved` would fill them, then its reinsertion at `origin`.
+  std::size_t first = fresh.size();
+  for (CellHandle c : restored_)
+    if (!c->has_vertex(moved)) fresh.push_back(c);
+  fill_caches(fresh.begin() + first, fresh.end());
+  info.id = next_vertex_id_++;
+  moved->info() = info;
+  first = fresh.size();
+  for (CellHandle c : restored_)
+    if (c->has_vertex(moved)) fresh.push_back(c);
+  fill_caches(fresh.begin() + first, fresh.end());
+  hint_ = moved->cell();
+  return true;
+}
+
 namespace {
 
 // CGAL's vertex removal builds the new cells from maps keyed by handles, so the layout of a cell
@@ -125,34 +235,47 @@ std::array<std::uint64_t, 4> vertex_ids(CellHandle c) {
 }  // namespace
 
 void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
+  label_cells(first, last);
+  compute_caches(first, last);
+}
+
+void RestrictedDelaunay::label_cells(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
   // Cell ids (tie-breaks, canonical sides) in an order that depends on the vertices only.
   for (auto it = first; it != last; ++it) canonical_layout(*it);
   std::sort(first, last, [](CellHandle a, CellHandle b) { return vertex_ids(a) < vertex_ids(b); });
   // Each vertex starts its incident-cell walks from a cell chosen the same way on every run.
   for (auto it = first; it != last; ++it)
     for (int k = 0; k < 4; ++k) (*it)->vertex(k)->set_cell(*it);
-  const std::uint64_t first_id = next_cell_id_;
   for (auto it = first; it != last; ++it) {
-    compute_cell(*it);
+    (*it)->info() = CellInfo();
+    (*it)->info().id = next_cell_id_++;
     for (int k = 0; k < 4; ++k) (*it)->vertex(k)->info().locked = false;
   }
+}
+
+void RestrictedDelaunay::compute_caches(std::vector<CellHandle>::iterator first, std::vector<CellHandle>::iterator last) {
+  if (first == last) return;
+  for (auto it = first; it != last; ++it) compute_cell(*it);
+  // A neighbour not filled yet or destroyed (id 0) has no orthocenter to meet: whoever fills it
+  // computes the shared facet.
   for (auto it = first; it != last; ++it)
     for (int i = 0; i < 4; ++i)
-      if (!(*it)->info().facets[i].computed) compute_facet(*it, i);
+      if (!(*it)->info().facets[i].computed && (*it)->neighbor(i)->info().id != 0) compute_facet(*it, i);
   // Subdomains: a cell whose dual edge to a neighbour of known side meets no surface triangle
   // is in the neighbour's subdomain (every shell is closed), which saves most ray-shooting tests; only
-  // the cells left (dual edges crossing the surface all around) ask the domain.
-  const std::size_t count = static_cast<std::size_t>(last - first);
-  known_.assign(count, 0);
+  // the cells left (dual edges crossing the surface all around) ask the domain. The ids of the
+  // range are increasing, not always consecutive (flush_unfilled drops the destroyed ones).
+  const std::uint64_t first_id = (*first)->info().id;
+  known_.assign((*(last - 1))->info().id - first_id + 1, 0);
   auto is_known = [&](CellHandle n) {
     if (tr_.is_infinite(n)) return true;
     std::uint64_t id = n->info().id;
-    return id < first_id || known_[id - first_id];
+    return id != 0 && (id < first_id || known_[id - first_id]);
   };
   for (bool progress = true; progress;) {
     progress = false;
-    for (std::size_t k = 0; k < count; ++k) {
-      CellHandle c = first[k];
+    for (auto it = first; it != last; ++it) {
+      CellHandle c = *it;
       if (known_[c->info().id - first_id]) continue;
       if (tr_.is_infinite(c)) {
         known_[c->info().id - first_id] = 1;
@@ -170,18 +293,32 @@ void RestrictedDelaunay::fill_caches(std::vector<CellHandle>::iterator first, st
       }
     }
   }
-  for (std::size_t k = 0; k < count; ++k) {
-    CellHandle c = first[k];
+  for (auto it = first; it != last; ++it) {
+    CellHandle c = *it;
     if (known_[c->info().id - first_id]) continue;
     c->info().subdomain = domain_.subdomain_at(c->info().orthocenter);
     c->info().inside = c->info().subdomain > 0;
   }
 }
 
+void RestrictedDelaunay::fill_facets_facing_unfilled(CellHandle c) {
+  for (int i = 0; i < 4; ++i) {
+    CellHandle n = c->neighbor(i);
+    if (unfilled_.empty() || n->info().id < first_unfilled_id_) continue;
+    compute_cell(n);  // again in flush_unfilled if n survives, to the same value
+    compute_facet(n, n->index(c));
+  }
+}
+
+void RestrictedDelaunay::flush_unfilled() {
+  unfilled_.erase(std::remove_if(unfilled_.begin(), unfilled_.end(), [](CellHandle c) { return c->info().id == 0; }),
+                  unfilled_.end());
+  compute_caches(unfilled_.begin(), unfilled_.end());
+  unfilled_.clear();
+}
+
 void RestrictedDelaunay::compute_cell(CellHandle c) {
   CellInfo& info = c->info();
-  info = CellInfo();
-  info.id = next_cell_id_++;
   if (tr_.is_infinite(c)) return;
   for (int k = 0; k < 4; ++k)
     if (c->vertex(k)->info().dimension == VertexDimension::far) info.has_far_vertex = true;

@@ -136,14 +136,25 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
     // general path from the moved position.
     changed_.clear();
   }
+  // The cells the relocation destroys (v's star, then the old cells in conflict with the target),
+  // so that a rejected move can put them back.
+  destroyed_.clear();
+  rd_.record_cells(star_, v, destroyed_);
   fresh_.clear();
-  rd_.remove(v, fresh_);
+  rd_.remove_for_insert(v, fresh_);
   std::uint64_t first_new = UINT64_MAX;
   for (CellHandle c : fresh_) changed_.emplace_back(c, c->info().id), first_new = std::min<std::uint64_t>(first_new, c->info().id);
   conflicts_.clear();
   rd_.cells_in_conflict(target, conflicts_);
-  for (CellHandle c : conflicts_)
-    if (c->info().id < first_new) add_old_cell(c, before);
+  old_conflicts_.clear();
+  for (CellHandle c : conflicts_) {
+    if (c->info().id >= first_new) continue;
+    rd_.fill_facets_facing_unfilled(c);
+    add_old_cell(c, before);
+    old_conflicts_.push_back(c);
+  }
+  rd_.record_cells(old_conflicts_, VertexHandle(), destroyed_);
+  const std::size_t vertices_before = rd_.number_of_vertices();
   fresh_.clear();
   VertexHandle moved = rd_.insert(WeightedPoint(target, 0), info, fresh_);
   bool keep = false;
@@ -157,7 +168,16 @@ std::pair<VertexHandle, bool> VertexRelocation::move(VertexHandle v, const Point
   }
   ++rejected_;
   fresh_.clear();
-  if (moved != VertexHandle()) rd_.remove(moved, fresh_);
+  if (moved != VertexHandle() && rd_.number_of_vertices() == vertices_before + 1) {
+    created_.clear();
+    for (auto [c, id] : changed_)
+      if (c->info().id == id) created_.push_back(c);
+    if (rd_.restore_cells(moved, WeightedPoint(origin, 0), info, destroyed_, created_, fresh_)) {
+      restore_locks();
+      return {moved, false};
+    }
+  }
+  if (moved != VertexHandle()) rd_.remove_for_insert(moved, fresh_);
   VertexHandle back = rd_.insert(WeightedPoint(origin, 0), info, fresh_);
   restore_locks();
   return {back, false};

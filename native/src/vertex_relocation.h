@@ -64,7 +64,8 @@ class VertexRelocation {
   Criteria criteria_;
   double sliver_bound_;
   double quality_floor_ = 0;
-  std::vector<CellHandle> star_, conflicts_, fresh_;
+  std::vector<CellHandle> star_, conflicts_, old_conflicts_, fresh_, created_;
+  std::vector<RestrictedDelaunay::CellRecord> destroyed_;
   std::vector<std::pair<CellHandle, std::uint64_t>> changed_;
   std::vector<std::pair<VertexHandle, bool>> locks_;  // of the star's vertices before a move
   long accepted_ = 0, rejected_ = 0;
