@@ -54,9 +54,9 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
             f"choose a smaller max_size there"
         )
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
-    points, repaired = repaired_interior(points, tets, interior, native_mesh.vertices)
+    points, repaired, angles = repaired_interior(points, tets, interior, native_mesh.vertices)
     native_stats["snap_repair_vertices"] = repaired
-    quality = quality_report(points, tets)
+    quality = quality_report(points, tets, angles)
     faces = native_mesh.triangles
     if element_order == "1st":
         return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs,

@@ -75,10 +75,12 @@ class QualityReport:
         )
 
 
-def quality_report(points, tets):
+def quality_report(points, tets, angles=None):
+    """angles: dihedral_angles(points, tets) if the caller has them already."""
     points = np.asarray(points, dtype=float)
     tets = np.asarray(tets, dtype=np.int64)
-    angles = dihedral_angles(points, tets)
+    if angles is None:
+        angles = dihedral_angles(points, tets)
     smallest = angles.min(axis=1)
     ratios = radius_ratios(points, tets)
     histogram, _ = np.histogram(angles, bins=36, range=(0.0, 180.0))
