@@ -61,6 +61,7 @@ def tessellate(inventory, max_size):
     welded = _Welder(inventory.diagonal)
     triangles, patch_ids = [], []
     crease_of_segment = {}
+    edge_boxes = _grown_edge_boxes(inventory, 2 * deflection + 1e-3 * inventory.diagonal)
     for face_number, face in enumerate(inventory.faces, start=1):
         local_points, local_triangles = face.tessellate(deflection)
         if not local_triangles:
@@ -69,7 +70,7 @@ def tessellate(inventory, max_size):
         face_triangles = local_to_global[np.array(local_triangles, dtype=np.int64).reshape(-1, 3)]
         triangles.append(face_triangles)
         patch_ids.append(np.full(len(face_triangles), face_number, dtype=np.int64))
-        tagged = [(segment, _crease_of(segment, welded.points, inventory, face_number, deflection))
+        tagged = [(segment, _crease_of(segment, welded.points, inventory, face_number, deflection, edge_boxes))
                   for segment in _border_segments(local_triangles, local_to_global)]
         tagged += _seam_segments(face_number, face_triangles, welded.points, inventory)
         for segment, crease in tagged:
@@ -165,17 +166,30 @@ def _seam_segments(face_number, face_triangles, points, inventory):
     """Segments on the seams of a periodic face: inside the face's triangulation, not on its border."""
     face = inventory.face(face_number)
     tolerance = 1e-6 * inventory.diagonal
+    # Only the face's nodes near the seam's box are measured against it (a FreeCAD call each);
+    # the box is the edge's, grown far beyond the tolerance.
+    margin = 1e-3 * inventory.diagonal
+    face_vertices = np.unique(face_triangles)
+    face_points = None
+    mesh_edges = None
     tagged = []
     for edge_number in inventory.face_edges[face_number]:
         edge = inventory.edge(edge_number)
         if edge.Degenerated or not edge.isSeam(face):
             continue
+        if face_points is None:
+            face_points = np.array(points, dtype=float)[face_vertices]
+        box = edge.BoundBox
+        low = np.array([box.XMin, box.YMin, box.ZMin]) - margin
+        high = np.array([box.XMax, box.YMax, box.ZMax]) + margin
+        near = face_vertices[np.all((face_points >= low) & (face_points <= high), axis=1)]
         on_seam = [(edge_parameter(edge, FreeCAD.Vector(*points[v])), int(v))
-                   for v in np.unique(face_triangles)
+                   for v in near
                    if distance_to_edge(edge, FreeCAD.Vector(*points[v])) <= tolerance]
         chain = [v for _, v in sorted(on_seam)]
-        mesh_edges = {tuple(sorted(pair)) for t in face_triangles for pair in
-                      ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))}
+        if mesh_edges is None:
+            mesh_edges = {tuple(sorted(pair)) for t in face_triangles for pair in
+                          ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))}
         for a, b in zip(chain, chain[1:]):
             segment = (min(a, b), max(a, b))
             if segment not in mesh_edges:
@@ -186,14 +200,28 @@ def _seam_segments(face_number, face_triangles, points, inventory):
     return tagged
 
 
-def _crease_of(segment, points, inventory, face_number, deflection):
-    """The B-rep edge of the face on which the segment lies: both ends on it, chord within deflection."""
+def _grown_edge_boxes(inventory, margin):
+    """Edge number -> (low, high) corners of its bounding box grown by `margin`."""
+    boxes = {}
+    for edge_numbers in inventory.face_edges.values():
+        for number in edge_numbers:
+            if number not in boxes:
+                box = inventory.edge(number).BoundBox
+                boxes[number] = ((box.XMin - margin, box.YMin - margin, box.ZMin - margin),
+                                 (box.XMax + margin, box.YMax + margin, box.ZMax + margin))
+    return boxes
+
+
+def _crease_of(segment, points, inventory, face_number, deflection, edge_boxes):
+    """The B-rep edge of the face on which the segment lies: both ends on it, chord within deflection.
+    An edge whose grown box misses an end is too far for that (and costs no FreeCAD call)."""
     ends = [FreeCAD.Vector(*points[i]) for i in segment]
     middle = (ends[0] + ends[1]) * 0.5
     best, best_score = None, None
     for edge_number in inventory.face_edges[face_number]:
         edge = inventory.edge(edge_number)
-        if edge.Degenerated:
+        low, high = edge_boxes[edge_number]
+        if edge.Degenerated or not all(low[k] <= points[i][k] <= high[k] for i in segment for k in range(3)):
             continue
         end_distance = max(distance_to_edge(edge, p) for p in ends)
         score = end_distance + distance_to_edge(edge, middle)
