@@ -73,19 +73,26 @@ endfunction()
 fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
 fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
 
+# Tests of the library's internals: an executable per source file, linked like fcm-tet.
+function(fcm_library_test target source)
+  add_executable(${target} ${source})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+  target_compile_definitions(${target} PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
+  target_link_libraries(${target} PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
+endfunction()
+
 # Algorithm 2 (independent sets of conflict regions) on the bracket, through the library.
-add_executable(fcm_independent_set_test independent_set_test.cpp)
-target_include_directories(fcm_independent_set_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-target_compile_definitions(fcm_independent_set_test PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
-target_link_libraries(fcm_independent_set_test PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
+fcm_library_test(fcm_independent_set_test independent_set_test.cpp)
 add_test(NAME independent_set COMMAND fcm_independent_set_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(independent_set PROPERTIES TIMEOUT 120)
 
 # The surface grid gives the AABB tree's segment hits bit for bit (coarse and fine cells).
-add_executable(fcm_surface_grid_test surface_grid_test.cpp)
-target_include_directories(fcm_surface_grid_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-target_compile_definitions(fcm_surface_grid_test PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK _USE_MATH_DEFINES)
-target_link_libraries(fcm_surface_grid_test PRIVATE fcm_mesher CGAL::CGAL OpenMeshCore)
+fcm_library_test(fcm_surface_grid_test surface_grid_test.cpp)
 add_test(NAME surface_grid_bracket COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 add_test(NAME surface_grid_bracket_fine COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 1)
 add_test(NAME surface_grid_cylinder COMMAND fcm_surface_grid_test ${CMAKE_CURRENT_SOURCE_DIR}/data/cylinder_r3_h10.mesh 1.5)
+
+# Undoing a rejected relocation by restoring its cells leaves the state of remove + insert.
+fcm_library_test(fcm_relocation_undo_test relocation_undo_test.cpp)
+add_test(NAME relocation_undo_bracket COMMAND fcm_relocation_undo_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
+set_tests_properties(relocation_undo_bracket PROPERTIES TIMEOUT 120)
