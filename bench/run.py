@@ -433,10 +433,18 @@ def _predicted_timeout(records, part, mesher, label, part_sizes, timeout):
         return f"timeout: not run, the small job already timed out ({small['status']})"
     if not small["status"].startswith("ok"):
         return None
-    # How many times more tets the large job makes: our calibration counts where both are known,
-    # else the volume scaling (h_small / h_large)^3.
+    # How many times more tets the large job makes: our calibration counts where both are known;
+    # for ours with only the large count known, that count over what the small job made (a part
+    # whose tet count ignores h, such as the step capacitor's 0.1 mm slot, would otherwise be
+    # predicted 6x too slow); else the volume scaling (h_small / h_large)^3.
     known = part_sizes.get("large_tets_at_calibration"), part_sizes.get("small_tets_at_calibration")
-    ratio = known[0] / known[1] if all(known) else (part_sizes["small"] / part_sizes["large"]) ** 3
+    small_tets = (small.get("quality") or {}).get("tets")
+    if all(known):
+        ratio = known[0] / known[1]
+    elif mesher == "ours" and known[0] and small_tets:
+        ratio = known[0] / small_tets
+    else:
+        ratio = (part_sizes["small"] / part_sizes["large"]) ** 3
     predicted = small["wall_s"] * ratio
     if predicted > timeout:
         return (f"timeout: not run, predicted {predicted:.0f} s > {timeout:g} s "
