@@ -11,6 +11,7 @@ import Part
 import freecad_mesher
 from conftest import add_part
 
+from freecad_mesher.app.anisotropic import merge_failure_hint
 from freecad_mesher.app.pipeline import mesh_shape
 from freecad_mesher.app.femmesh_writer import build_femmesh
 from freecad_mesher.app.mesh_regions import group_plan
@@ -90,3 +91,14 @@ def test_a_multi_solid_part_is_refused_by_the_anisotropic_mesher(doc):
     with pytest.raises(InvalidParameterError, match="meshes a single solid and this part has 2"):
         freecad_mesher.make_mesh(doc, part, max_size=2.0, algorithm="anisotropic", metric=STRETCHED)
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_failed_anisotropic_mesh_says_what_the_mesher_left_undone():
+    # fcm-aniso's STATS of the plate with a hole under a result metric (issue 4), where snapping
+    # turns tets inside out: the advice must name the stars and the surface, not max_size.
+    stats = {"inconsistent_stars": 8563.0, "sites": 9247.0, "cavities_unfilled": 19.0,
+             "boundary_triangles_off_surface": 8207.0}
+    hint = merge_failure_hint(stats)
+    assert "max_size is not the cause" in hint and "8563 of its 9247 stars stayed inconsistent" in hint
+    assert "19 cavities unfilled" in hint and "8207 boundary triangles off the CAD surface" in hint
+    assert merge_failure_hint({"vertices": 10.0, "tets": 20.0}) == ""  # fcm-tet's STATS

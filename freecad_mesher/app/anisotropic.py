@@ -21,3 +21,17 @@ def anisotropic_call(folder, field, inventory, parameters):
     return NativeCall(ANISOTROPIC_PROGRAM, [
         *metric_arguments, "--seed", str(parameters.seed),
         "--max-vertices", str(max(1000, parameters.max_tets // 3))])
+
+
+def merge_failure_hint(stats):
+    """A sentence saying what fcm-aniso's STATS show went wrong when its mesh fails a check (its
+    stars disagreed, so the merge left the boundary off the CAD surface), or "" for fcm-tet's
+    STATS: the isotropic advice (a smaller max_size) does not apply to the anisotropic mesher."""
+    if "inconsistent_stars" not in stats:
+        return ""
+    return (f". For this anisotropic mesh max_size is not the cause: {stats['inconsistent_stars']:.0f} "
+            f"of its {stats.get('sites', 0):.0f} stars stayed inconsistent, "
+            f"{stats.get('cavities_unfilled', 0):.0f} cavities unfilled and "
+            f"{stats.get('boundary_triangles_off_surface', 0):.0f} boundary triangles off the CAD surface "
+            f"(its merge does not yet follow a part's faces under a strongly graded metric); relax the "
+            f"metric (a larger relative_error or a smaller gradation) or use the interleaved mesher")

@@ -10,7 +10,7 @@ from ..core.errors import (InvalidParameterError, MesherCrashedError, MeshingCan
 from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
 from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
-from .anisotropic import anisotropic_call
+from .anisotropic import anisotropic_call, merge_failure_hint
 from .inventory import take_inventory
 from .self_check import check_volume_mesh, small_feature_hint
 from .shape_checks import check_shape
@@ -124,7 +124,8 @@ def _mesh_in(folder, inventory, surface, native_call, parameters, report, should
         volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
         per_solid = check_volume_mesh(volume_mesh, inventory)
     except MeshingError as error:
-        raise type(error)(f"{error}{small_feature_hint(inventory.edges, parameters.min_size)}") from None
+        hint = merge_failure_hint(stats) or small_feature_hint(inventory.edges, parameters.min_size)
+        raise type(error)(f"{error}{hint}") from None
     stats["mesh_volume"] = sum(per_solid.values())
     stats["cad_volume"] = sum(solid.Volume for solid in inventory.solids)
     if len(inventory.solids) > 1:
