@@ -130,7 +130,7 @@ int run(const CommandLine& cl) {
     print_progress("optimize", round, cl.parameters.optimization_rounds, "collapses, flips and smoothing in the metric");
     collapses += aniso::collapse_short_edges(mesh, *field, 2);
     flips += aniso::flip_in_metric(mesh, *field, 3);
-    moves += aniso::smooth_in_metric(mesh, *field, 2);
+    moves += aniso::smooth_in_metric(mesh, *field, domain, 2);
   }
   statistics.set("optimization_collapses", double(collapses));
   statistics.set("optimization_flips", double(flips));

@@ -16,20 +16,29 @@ Vec3 point_of(const fcm::MeditMesh& mesh, int i) {
 double orientation(const Vec3 p[4]) { return (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0]); }
 
 struct Neighbourhood {
-  std::vector<std::vector<int>> tets_of;     // incident tetrahedra per vertex
-  std::vector<std::vector<int>> vertices_of;  // vertices sharing an edge, per vertex
-  std::vector<char> fixed;                    // on the boundary
+  std::vector<std::vector<int>> tets_of;       // incident tetrahedra per vertex
+  std::vector<std::vector<int>> vertices_of;   // vertices sharing an edge, per vertex
+  std::vector<std::vector<int>> triangles_of;  // incident boundary triangles per vertex
+  std::vector<int> patch_of;  // 0 inside, the patch a boundary vertex slides on, kFixed
 };
+constexpr int kFixed = -1;  // on a crease or a corner, or on triangles of two patches
 
 Neighbourhood neighbourhood(const fcm::MeditMesh& mesh) {
   Neighbourhood n;
   std::size_t count = mesh.vertex_count();
   n.tets_of.resize(count);
   n.vertices_of.resize(count);
-  n.fixed.assign(count, 0);
-  for (int v : mesh.triangles) n.fixed[std::size_t(v)] = 1;
-  for (int v : mesh.edges) n.fixed[std::size_t(v)] = 1;
-  for (int v : mesh.corners) n.fixed[std::size_t(v)] = 1;
+  n.triangles_of.resize(count);
+  n.patch_of.assign(count, 0);
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+    for (int i = 0; i < 3; ++i) {
+      auto v = std::size_t(mesh.triangles[3 * t + std::size_t(i)]);
+      int patch = mesh.triangle_refs[t];
+      n.triangles_of[v].push_back(int(t));
+      n.patch_of[v] = n.patch_of[v] == 0 || n.patch_of[v] == patch ? patch : kFixed;
+    }
+  for (int v : mesh.edges) n.patch_of[std::size_t(v)] = kFixed;
+  for (int v : mesh.corners) n.patch_of[std::size_t(v)] = kFixed;
   for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t)
     for (int i = 0; i < 4; ++i) {
       int v = mesh.tetrahedra[4 * t + std::size_t(i)];
@@ -46,14 +55,15 @@ Neighbourhood neighbourhood(const fcm::MeditMesh& mesh) {
 
 class Smoother {
  public:
-  Smoother(fcm::MeditMesh& mesh, const MetricField& field) : mesh_(mesh), field_(field), n_(neighbourhood(mesh)) {
+  Smoother(fcm::MeditMesh& mesh, const MetricField& field, const Domain& domain)
+      : mesh_(mesh), field_(field), domain_(domain), n_(neighbourhood(mesh)) {
     for (std::size_t i = 0; i < mesh.vertex_count(); ++i) metric_.push_back(field.at(point_of(mesh, int(i))));
   }
 
   long sweep() {
     long moves = 0;
     for (std::size_t v = 0; v < mesh_.vertex_count(); ++v)
-      if (!n_.fixed[v] && !n_.tets_of[v].empty()) moves += try_move(int(v));
+      if (n_.patch_of[v] != kFixed && !n_.tets_of[v].empty()) moves += try_move(int(v));
     return moves;
   }
 
@@ -128,6 +138,27 @@ class Smoother {
     return m.inverse_stretch() * (centroid + normal * edge * std::sqrt(2.0 / 3.0));
   }
 
+  // A boundary vertex slides on its patch: the candidate goes onto the nearest point of the PSC,
+  // which must lie on v's patch, and no boundary triangle around v may turn over.
+  bool onto_own_patch(int v, Vec3& candidate) const {
+    SurfacePoint nearest = domain_.nearest_on_patches(candidate);
+    if (nearest.feature != n_.patch_of[std::size_t(v)]) return false;
+    Vec3 p = point_of(mesh_, v);
+    for (int t : n_.triangles_of[std::size_t(v)]) {
+      Vec3 before[3], after[3];
+      for (int i = 0; i < 3; ++i) {
+        int id = mesh_.triangles[3 * std::size_t(t) + std::size_t(i)];
+        before[i] = point_of(mesh_, id);
+        after[i] = id == v ? nearest.point : before[i];
+      }
+      Vec3 n_before = (before[1] - before[0]).cross(before[2] - before[0]);
+      Vec3 n_after = (after[1] - after[0]).cross(after[2] - after[0]);
+      if (!(n_before.dot(n_after) > 0.5 * n_before.norm() * n_after.norm())) return false;
+    }
+    candidate = nearest.point;
+    return candidate != p;
+  }
+
   // The candidate of least energy that keeps the worst tet around v at least as good as it was
   // (or good: Q_M >= kGoodQuality), so that no move makes a bad element.
   bool try_move(int v) {
@@ -141,6 +172,7 @@ class Smoother {
     for (const Vec3& target : {unit_length_position(v, p), regular_apex_position(v, p)})
       for (double step : {1.0, 0.5, 0.25}) {
         Vec3 candidate = p + step * (target - p);
+        if (n_.patch_of[std::size_t(v)] != 0 && !onto_own_patch(v, candidate)) continue;
         Metric m = field_.at(candidate);
         Cost c = cost(v, candidate, m);
         if (c.worst >= floor && c.energy < best_energy * (1 - 1e-6))
@@ -154,14 +186,15 @@ class Smoother {
 
   fcm::MeditMesh& mesh_;
   const MetricField& field_;
+  const Domain& domain_;
   Neighbourhood n_;
   std::vector<Metric> metric_;
 };
 
 }  // namespace
 
-long smooth_in_metric(fcm::MeditMesh& mesh, const MetricField& field, int passes) {
-  Smoother smoother(mesh, field);
+long smooth_in_metric(fcm::MeditMesh& mesh, const MetricField& field, const Domain& domain, int passes) {
+  Smoother smoother(mesh, field, domain);
   return sweep_until_settled(passes, [&] { return smoother.sweep(); });
 }
 
