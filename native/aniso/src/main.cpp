@@ -26,7 +26,7 @@ using namespace fcm::cli;
 const char* kUsage =
     "usage: fcm-aniso INPUT.mesh OUTPUT.mesh (--metric m11,m12,m13,m22,m23,m33 | --metric-sol BACKGROUND.mesh BACKGROUND.sol)\n"
     "                 [--alpha0 R] [--gamma0 G] [--rho0 R] [--sigma0 S] [--quality0 Q] [--sliver-min-radius R]\n"
-    "                 [--inconsistency-min-radius R] [--delta D] [--beta B]\n"
+    "                 [--inconsistency-min-radius R] [--inconsistency-max-distortion G] [--delta D] [--beta B]\n"
     "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F]\n"
     "                 [--crease-spacing L] [--seed N] [--max-vertices N] [--optimization-rounds N]\n"
     "       fcm-aniso --version\n";
@@ -60,6 +60,7 @@ CommandLine parse(int argc, char** argv) {
     else if (arg == "--quality0") p.quality0 = parse_positive(arg, value());
     else if (arg == "--sliver-min-radius") p.sliver_min_radius = parse_positive(arg, value());
     else if (arg == "--inconsistency-min-radius") p.inconsistency_min_radius = parse_positive(arg, value());
+    else if (arg == "--inconsistency-max-distortion") p.inconsistency_max_distortion = parse_positive(arg, value());
     else if (arg == "--delta") p.delta = parse_positive(arg, value());
     else if (arg == "--beta") p.beta = parse_positive(arg, value());
     else if (arg == "--cosphericity") p.cosphericity = parse_positive(arg, value());

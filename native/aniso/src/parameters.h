@@ -16,14 +16,15 @@ struct Parameters {
                                 // paper: its sigma misses wedges with one short edge)
   double sliver_min_radius = 0.7;  // rule (3) only for cells with r_v >= this: refining smaller
                                    // ones for shape cascades (measured on cube-linear)
-  double inconsistency_min_radius = 0.8;  // rule (4) only for cells with r_v >= this: in a
+  double inconsistency_min_radius = 0.7;  // rule (4) only for cells with r_v >= this: in a
                                    // field whose gradient scales with its size (cube-linear) the
                                    // distortion between neighbours never drops below gamma0 by
-                                   // refinement, and refining small inconsistent cells runs away.
-                                   // At alpha0 rule (4) never fires (rule 1 takes those cells):
-                                   // measured on cube-linear, its insertions at 0.7 (689 at 0.75)
-                                   // left more inconsistent stars (9.4k against 8.3k), more short
-                                   // edges (94.9 % in range against 97.6 %) and 25 % more vertices
+                                   // refinement, and refining small inconsistent cells runs away
+  double inconsistency_max_distortion = 1.05;  // and only where the metric is nearly uniform
+                                   // over the cell (a constant field: 1): in a graded one (99 %
+                                   // of cube-linear's inconsistent cells lie at 1.1-1.5) refining
+                                   // does not make the stars agree; measured there, it left more
+                                   // inconsistent stars (9.4k against 8.3k) and short edges
   double delta = 0.3;           // picking ratio: the picking region is B_v(c, delta r)
   double beta = 2.5;            // hitting sets: only slivers / configurations with r <= beta r_v
   double cosphericity = 1.03;   // quasi-cospherical: a site within [1/g, g] r' of a circumcenter

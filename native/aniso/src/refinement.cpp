@@ -44,7 +44,9 @@ class Refiner {
     if ((shape.sliverity < parameters_.sigma0 || shape.mean_ratio < parameters_.quality0) &&
         cell.radius >= parameters_.sliver_min_radius)
       return 3;
-    if (!stars_.consistent(cell.key) && cell.radius >= parameters_.inconsistency_min_radius) return 4;
+    if (!stars_.consistent(cell.key) && cell.radius >= parameters_.inconsistency_min_radius &&
+        distortion <= parameters_.inconsistency_max_distortion)
+      return 4;
     if (off_surface_boundary_face(cell)) return 5;
     return 0;
   }
