@@ -13,7 +13,6 @@ namespace {
 using Tet = std::array<int, 4>;
 constexpr double kShortest = 0.7071067811865476;  // 1 / sqrt(2)
 constexpr double kLongest = 1.4142135623730951;   // sqrt(2)
-constexpr double kGoodQuality = 0.49;
 
 class Collapser {
  public:

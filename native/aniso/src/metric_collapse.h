@@ -3,7 +3,7 @@
 // edge is shorter than 1/sqrt(2) in the metric (outside the UGAWG range [0.71, 1.41]) merges into
 // that edge's other end, when the cells it leaves are valid (none inverted, the link condition
 // holds), no new edge is longer than sqrt(2) and the worst cell stays at least as good (or good,
-// Q_M >= 0.49). The star-set refinement inserts sites where stars disagree; where the metric
+// Q_M >= kGoodQuality). The star-set refinement inserts sites where stars disagree; where the metric
 // grades fast that leaves many edges short of unit length, which flips and moves cannot remove.
 // Boundary vertices (on a patch, crease or corner) are never removed.
 #include "fcm/medit_mesh.h"

@@ -93,7 +93,7 @@ class Flipper {
       if (!alive_[std::size_t(t)]) return false;
     double worst = 1e300;
     for (int t : old) worst = std::min(worst, quality(tets_[std::size_t(t)]));
-    return worst < kTarget;
+    return worst < kGoodQuality;
   }
 
   long flips_2_3() {
@@ -150,7 +150,6 @@ class Flipper {
     return flips;
   }
 
-  static constexpr double kTarget = 0.49;  // only cells below the UGAWG quality bound are flipped
   fcm::MeditMesh& mesh_;
   std::vector<Vec3> point_;
   std::vector<Metric> metric_;

@@ -8,6 +8,11 @@
 
 namespace aniso {
 
+// The quality the optimizers aim every cell at and never push a cell under: the UGAWG bound 0.49
+// plus a margin, since they measure in the field they are given (interpolated from a background
+// mesh) while a benchmark may measure in the analytic metric (cube-linear: 0.4897 at 0.49).
+constexpr double kGoodQuality = 0.5;
+
 inline double quality_in_metric(const Vec3 p[4], const Metric* const m[4]) {
   const Metric* finest = m[0];
   for (int i = 1; i < 4; ++i)

@@ -162,21 +162,25 @@ class Smoother {
   // The candidate of least energy that keeps the worst tet around v at least as good as it was
   // (or good: Q_M >= kGoodQuality), so that no move makes a bad element.
   bool try_move(int v) {
-    constexpr double kGoodQuality = 0.49;
     Vec3 p = point_of(mesh_, v);
     Cost now = cost(v, p, metric_[std::size_t(v)]);
     double floor = std::min(now.worst, kGoodQuality);
     double best_energy = now.energy;
     Vec3 best_point = p;
     Metric best_metric = metric_[std::size_t(v)];
+    // Around a bad cell the worst decides alone: a move is kept when it lifts the worst cell,
+    // even at the cost of edge lengths (the energy would trade one bad cell for many good edges).
+    bool bad = now.worst < kGoodQuality;
+    double best_worst = now.worst;
     for (const Vec3& target : {unit_length_position(v, p), regular_apex_position(v, p)})
-      for (double step : {1.0, 0.5, 0.25}) {
+      for (double step : {1.0, 0.5, 0.25, 0.125}) {
         Vec3 candidate = p + step * (target - p);
         if (n_.patch_of[std::size_t(v)] != 0 && !onto_own_patch(v, candidate)) continue;
         Metric m = field_.at(candidate);
         Cost c = cost(v, candidate, m);
-        if (c.worst >= floor && c.energy < best_energy * (1 - 1e-6))
-          best_energy = c.energy, best_point = candidate, best_metric = m;
+        bool better = bad ? c.worst > best_worst * (1 + 1e-6)
+                          : c.worst >= floor && c.energy < best_energy * (1 - 1e-6);
+        if (better) best_energy = c.energy, best_worst = c.worst, best_point = candidate, best_metric = m;
       }
     if (best_point == p) return false;
     for (int i = 0; i < 3; ++i) mesh_.points[3 * std::size_t(v) + std::size_t(i)] = best_point[i];

@@ -14,8 +14,11 @@ struct Parameters {
   double sigma0 = 0.2;          // rule (3): sliverity bound, (Vol / e^3)^(1/3); 0.49 = regular
   double quality0 = 0.4;        // rule (3) too: mean-ratio quality in M_v below this (not in the
                                 // paper: its sigma misses wedges with one short edge)
-  double sliver_min_radius = 0.7;  // rule (3) only for cells with r_v >= this: refining smaller
-                                   // ones for shape cascades (measured on cube-linear)
+  double sliver_min_radius = 0.75;  // rule (3) only for cells with r_v >= this: refining smaller
+                                   // ones for shape cascades (measured on cube-linear); the merged
+                                   // mesh's optimization (metric_smoothing.h) fixes their shapes
+                                   // instead (cube-linear at 0.7: 98.2 % of edges in range, at
+                                   // 0.75: 98.6 %, both with min quality 0.50)
   double inconsistency_min_radius = 0.7;  // rule (4) only for cells with r_v >= this: in a
                                    // field whose gradient scales with its size (cube-linear) the
                                    // distortion between neighbours never drops below gamma0 by
