@@ -11,20 +11,24 @@ namespace fcm::cli {
 
 void parameter_error(const std::string& message) { throw InputError(InputErrorKind::parameter, message); }
 
-double parse_number(const std::string& option, const char* text) {
+namespace {
+// strtod over the whole text, finite, and `accepted`; otherwise "<option> expects <what>".
+template <typename Accepted>
+double parse_double(const std::string& option, const char* text, const char* what, Accepted accepted) {
   char* end = nullptr;
   double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value))
-    parameter_error(option + " expects a number, got '" + text + "'");
+  if (end == text || *end != '\0' || !std::isfinite(value) || !accepted(value))
+    parameter_error(option + " expects " + what + ", got '" + text + "'");
   return value;
+}
+}  // namespace
+
+double parse_number(const std::string& option, const char* text) {
+  return parse_double(option, text, "a number", [](double) { return true; });
 }
 
 double parse_positive(const std::string& option, const char* text) {
-  char* end = nullptr;
-  double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value) || value <= 0)
-    parameter_error(option + " expects a positive number, got '" + text + "'");
-  return value;
+  return parse_double(option, text, "a positive number", [](double v) { return v > 0; });
 }
 
 long parse_count(const std::string& option, const char* text) {

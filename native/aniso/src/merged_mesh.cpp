@@ -12,10 +12,6 @@ namespace aniso {
 
 namespace {
 using Face = std::array<int, 3>;
-
-Vec3 point_of(const fcm::MeditMesh& mesh, int i) {
-  return Vec3(mesh.points[3 * i], mesh.points[3 * i + 1], mesh.points[3 * i + 2]);
-}
 }  // namespace
 
 namespace {

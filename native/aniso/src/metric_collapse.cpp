@@ -10,13 +10,14 @@
 namespace aniso {
 namespace {
 
-using Tet = std::array<int, 4>;
+using Tet = MeshInMetric::Tet;
 constexpr double kShortest = 0.7071067811865476;  // 1 / sqrt(2)
 constexpr double kLongest = 1.4142135623730951;   // sqrt(2)
 
 class Collapser {
  public:
-  Collapser(fcm::MeditMesh& mesh, const MetricField& field) : mesh_(mesh) {
+  Collapser(fcm::MeditMesh& mesh, const MetricField& field)
+      : mesh_(mesh), m_(mesh, field), point_(m_.points), metric_(m_.metrics), tets_(m_.tets) {
     std::size_t n = mesh.vertex_count();
     fixed_.assign(n, 0);
     for (int v : mesh.triangles) fixed_[std::size_t(v)] = 1;
@@ -24,15 +25,9 @@ class Collapser {
     for (int v : mesh.corners) fixed_[std::size_t(v)] = 1;
     removed_.assign(n, 0);
     tets_of_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      point_.push_back({mesh.points[3 * i], mesh.points[3 * i + 1], mesh.points[3 * i + 2]});
-      metric_.push_back(field.at(point_.back()));
-    }
-    for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t) {
-      tets_.push_back({mesh.tetrahedra[4 * t], mesh.tetrahedra[4 * t + 1], mesh.tetrahedra[4 * t + 2], mesh.tetrahedra[4 * t + 3]});
-      alive_.push_back(1);
-      for (int v : tets_.back()) tets_of_[std::size_t(v)].push_back(int(t));
-    }
+    alive_.assign(tets_.size(), 1);
+    for (std::size_t t = 0; t < tets_.size(); ++t)
+      for (int v : tets_[t]) tets_of_[std::size_t(v)].push_back(int(t));
   }
 
   long sweep() {
@@ -69,19 +64,6 @@ class Collapser {
   }
 
  private:
-  double signed_volume(const Tet& t) const {
-    const Vec3 &a = point_[std::size_t(t[0])], &b = point_[std::size_t(t[1])], &c = point_[std::size_t(t[2])],
-               &d = point_[std::size_t(t[3])];
-    return (b - a).cross(c - a).dot(d - a);
-  }
-
-  double quality(const Tet& t) const {
-    Vec3 p[4];
-    const Metric* m[4];
-    for (int i = 0; i < 4; ++i) p[i] = point_[std::size_t(t[i])], m[i] = &metric_[std::size_t(t[i])];
-    return quality_in_metric(p, m);
-  }
-
   double metric_length(int a, int b) const {
     Vec3 d = point_[std::size_t(b)] - point_[std::size_t(a)];
     return 0.5 * (metric_[std::size_t(a)].length(d) + metric_[std::size_t(b)].length(d));
@@ -144,7 +126,7 @@ class Collapser {
     if (on_edge.empty() || shared != ring) return false;
 
     double worst_before = 1e300;
-    for (int t : star) worst_before = std::min(worst_before, quality(tets_[std::size_t(t)]));
+    for (int t : star) worst_before = std::min(worst_before, m_.quality(tets_[std::size_t(t)]));
     double floor = std::min(worst_before, kGoodQuality);
     std::vector<std::pair<int, Tet>> changed;
     for (int t : star) {
@@ -152,8 +134,8 @@ class Collapser {
       if (std::find(k.begin(), k.end(), u) != k.end()) continue;
       Tet moved = k;
       std::replace(moved.begin(), moved.end(), v, u);
-      double before = signed_volume(k), after = signed_volume(moved);
-      if (!(after * before > 0) || std::abs(after) < 1e-9 * std::abs(before) || quality(moved) < floor) return false;
+      double before = m_.orientation_of(k), after = m_.orientation_of(moved);
+      if (!(after * before > 0) || std::abs(after) < 1e-9 * std::abs(before) || m_.quality(moved) < floor) return false;
       changed.push_back({t, moved});
     }
     for (int w : around_v)
@@ -169,9 +151,10 @@ class Collapser {
   }
 
   fcm::MeditMesh& mesh_;
-  std::vector<Vec3> point_;
-  std::vector<Metric> metric_;
-  std::vector<Tet> tets_;
+  MeshInMetric m_;
+  const std::vector<Vec3>& point_;
+  const std::vector<Metric>& metric_;
+  std::vector<Tet>& tets_;  // m_'s, edited
   std::vector<char> alive_, fixed_, removed_;
   std::vector<std::vector<int>> tets_of_;
 };

@@ -12,20 +12,13 @@
 namespace aniso {
 namespace {
 
-using Tet = std::array<int, 4>;
+using Tet = MeshInMetric::Tet;
 
 class Flipper {
  public:
-  Flipper(fcm::MeditMesh& mesh, const MetricField& field) : mesh_(mesh) {
-    for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
-      point_.push_back({mesh.points[3 * i], mesh.points[3 * i + 1], mesh.points[3 * i + 2]});
-      metric_.push_back(field.at(point_.back()));
-    }
-    for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t) {
-      tets_.push_back({mesh.tetrahedra[4 * t], mesh.tetrahedra[4 * t + 1], mesh.tetrahedra[4 * t + 2], mesh.tetrahedra[4 * t + 3]});
-      refs_.push_back(mesh.tetrahedron_refs[t]);
-    }
-    orientation_sign_ = tets_.empty() || signed_volume(tets_[0]) >= 0 ? 1.0 : -1.0;
+  Flipper(fcm::MeditMesh& mesh, const MetricField& field)
+      : mesh_(mesh), m_(mesh, field), tets_(m_.tets), refs_(mesh.tetrahedron_refs) {
+    orientation_sign_ = tets_.empty() || m_.orientation_of(tets_[0]) >= 0 ? 1.0 : -1.0;
   }
 
   long sweep() {
@@ -47,26 +40,13 @@ class Flipper {
   }
 
  private:
-  double signed_volume(const Tet& t) const {
-    const Vec3 &a = point_[std::size_t(t[0])], &b = point_[std::size_t(t[1])], &c = point_[std::size_t(t[2])],
-               &d = point_[std::size_t(t[3])];
-    return (b - a).cross(c - a).dot(d - a) / 6.0;
-  }
-
-  double quality(const Tet& t) const {
-    Vec3 p[4];
-    const Metric* m[4];
-    for (int i = 0; i < 4; ++i) p[i] = point_[std::size_t(t[i])], m[i] = &metric_[std::size_t(t[i])];
-    return quality_in_metric(p, m);
-  }
-
   // The new tets, in the input's orientation, if they are non-degenerate and fill exactly the
   // old ones' volume (so the flip is geometrically valid: the union is convex where it must be).
   bool oriented(std::vector<Tet>& fresh, const std::vector<int>& old) const {
     double old_volume = 0, new_volume = 0, scale = 0;
-    for (int t : old) old_volume += std::abs(signed_volume(tets_[std::size_t(t)]));
+    for (int t : old) old_volume += std::abs(m_.orientation_of(tets_[std::size_t(t)]));
     for (Tet& t : fresh) {
-      double v = signed_volume(t) * orientation_sign_;
+      double v = m_.orientation_of(t) * orientation_sign_;
       if (v < 0) std::swap(t[0], t[1]), v = -v;
       if (!(v > 1e-12 * old_volume)) return false;
       new_volume += v;
@@ -77,8 +57,8 @@ class Flipper {
 
   bool better(const std::vector<Tet>& fresh, const std::vector<int>& old) const {
     double old_worst = 1e300, new_worst = 1e300;
-    for (int t : old) old_worst = std::min(old_worst, quality(tets_[std::size_t(t)]));
-    for (const Tet& t : fresh) new_worst = std::min(new_worst, quality(t));
+    for (int t : old) old_worst = std::min(old_worst, m_.quality(tets_[std::size_t(t)]));
+    for (const Tet& t : fresh) new_worst = std::min(new_worst, m_.quality(t));
     return new_worst > old_worst * (1 + 1e-6);
   }
 
@@ -92,7 +72,7 @@ class Flipper {
     for (int t : old)
       if (!alive_[std::size_t(t)]) return false;
     double worst = 1e300;
-    for (int t : old) worst = std::min(worst, quality(tets_[std::size_t(t)]));
+    for (int t : old) worst = std::min(worst, m_.quality(tets_[std::size_t(t)]));
     return worst < kGoodQuality;
   }
 
@@ -151,9 +131,8 @@ class Flipper {
   }
 
   fcm::MeditMesh& mesh_;
-  std::vector<Vec3> point_;
-  std::vector<Metric> metric_;
-  std::vector<Tet> tets_;
+  MeshInMetric m_;
+  std::vector<Tet>& tets_;  // m_'s, edited
   std::vector<int> refs_;
   std::vector<char> alive_;
   double orientation_sign_ = 1.0;

@@ -9,12 +9,6 @@
 namespace aniso {
 namespace {
 
-Vec3 point_of(const fcm::MeditMesh& mesh, int i) {
-  return {mesh.points[3 * std::size_t(i)], mesh.points[3 * std::size_t(i) + 1], mesh.points[3 * std::size_t(i) + 2]};
-}
-
-double orientation(const Vec3 p[4]) { return (p[1] - p[0]).cross(p[2] - p[0]).dot(p[3] - p[0]); }
-
 struct Neighbourhood {
   std::vector<std::vector<int>> tets_of;       // incident tetrahedra per vertex
   std::vector<std::vector<int>> vertices_of;   // vertices sharing an edge, per vertex
@@ -85,7 +79,7 @@ class Smoother {
         q[i] = ids[i] == v ? p : before[i];
         m_of[i] = ids[i] == v ? &m : &metric_[std::size_t(ids[i])];
       }
-      if (orientation(q) * orientation(before) <= 0) return {0.0, HUGE_VAL};
+      if (orientation(q[0], q[1], q[2], q[3]) * orientation(before[0], before[1], before[2], before[3]) <= 0) return {0.0, HUGE_VAL};
       double quality = quality_in_metric(q, m_of);
       c.worst = std::min(c.worst, quality);
       c.energy += 1.0 / std::max(quality, 1e-12);
