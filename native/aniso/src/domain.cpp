@@ -8,6 +8,7 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -69,6 +70,7 @@ Domain::Domain(const fcm::MeditMesh& psc) : trees_(std::make_unique<Trees>()) {
       if (!corner_set.count(v)) crease_of_vertex[v] = crease;
   }
   for (const auto& [v, crease] : crease_of_vertex) crease_vertices_.push_back({point_of(v), crease, 0.0});
+  add_patch_incidence(psc);
   if (!t.segment_list.empty()) {
     t.segments = std::make_unique<SegmentTree>(t.segment_list.cbegin(), t.segment_list.cend());
     t.segments->accelerate_distance_queries();
@@ -76,6 +78,67 @@ Domain::Domain(const fcm::MeditMesh& psc) : trees_(std::make_unique<Trees>()) {
 }
 
 Domain::~Domain() = default;
+
+void Domain::add_patch_incidence(const fcm::MeditMesh& psc) {
+  std::map<int, int> corner_of_vertex;
+  for (int c : psc.corners) corner_of_vertex[c] = psc.point_refs[std::size_t(c)];
+  std::map<std::pair<int, int>, int> crease_of_edge;
+  for (std::size_t e = 0; e < psc.edge_count(); ++e) {
+    int a = psc.edges[2 * e], b = psc.edges[2 * e + 1];
+    crease_of_edge[{std::min(a, b), std::max(a, b)}] = psc.edge_refs[e];
+  }
+  std::map<int, std::set<int>> of_crease, of_corner;
+  for (std::size_t f = 0; f < psc.triangle_count(); ++f) {
+    int patch = psc.triangle_refs[f];
+    for (int i = 0; i < 3; ++i) {
+      int a = psc.triangles[3 * f + i], b = psc.triangles[3 * f + (i + 1) % 3];
+      auto corner = corner_of_vertex.find(a);
+      if (corner != corner_of_vertex.end()) of_corner[corner->second].insert(patch);
+      auto crease = crease_of_edge.find({std::min(a, b), std::max(a, b)});
+      if (crease != crease_of_edge.end()) of_crease[crease->second].insert(patch);
+    }
+  }
+  for (const auto& [crease, patches] : of_crease) patches_of_crease_[crease].assign(patches.begin(), patches.end());
+  for (const auto& [corner, patches] : of_corner) patches_of_corner_[corner].assign(patches.begin(), patches.end());
+}
+
+bool Domain::feature_on_patch(SiteKind kind, int feature, int patch) const {
+  if (kind == SiteKind::patch) return feature == patch;
+  if (kind == SiteKind::interior) return false;
+  const auto& table = kind == SiteKind::corner ? patches_of_corner_ : patches_of_crease_;
+  auto it = table.find(feature);
+  return it != table.end() && std::binary_search(it->second.begin(), it->second.end(), patch);
+}
+
+namespace {
+template <class Query, class Tree>
+void collect_crossings(const Tree& tree, const std::vector<int>& patch_of_face, const Query& query,
+                       std::vector<SurfacePoint>& hits) {
+  using Intersection = typename Tree::template Intersection_and_primitive_id<Query>::Type;
+  thread_local std::vector<Intersection> found;
+  found.clear();
+  tree.all_intersections(query, std::back_inserter(found));
+  for (const Intersection& item : found) {
+    int patch = patch_of_face[std::size_t(item.second)];
+    if (const Point* p = boost::get<Point>(&item.first)) hits.push_back({to_vec(*p), patch, 0.0});
+    else if (const Kernel::Segment_3* s = boost::get<Kernel::Segment_3>(&item.first)) {
+      hits.push_back({to_vec(s->source()), patch, 0.0});
+      hits.push_back({to_vec(s->target()), patch, 0.0});
+    }
+  }
+}
+}  // namespace
+
+void Domain::crossings(const Vec3& a, const Vec3& b, std::vector<SurfacePoint>& hits) const {
+  if (a == b) return;
+  collect_crossings(*trees_->triangles, trees_->patch_of_face, Kernel::Segment_3(to_point(a), to_point(b)), hits);
+}
+
+void Domain::ray_crossings(const Vec3& origin, const Vec3& direction, std::vector<SurfacePoint>& hits) const {
+  if (direction.squaredNorm() == 0) return;
+  collect_crossings(*trees_->triangles, trees_->patch_of_face,
+                    Kernel::Ray_3(to_point(origin), Kernel::Vector_3(direction.x(), direction.y(), direction.z())), hits);
+}
 
 bool Domain::inside(const Vec3& p) const {
   return (*trees_->side)(to_point(p)) == CGAL::ON_BOUNDED_SIDE;

@@ -1,6 +1,9 @@
 #pragma once
 // The domain Omega: the volume bounded by the PSC (the tagged surface fcm-tet reads, validated by
-// fcm::validate_psc). Inside test, nearest points on patches and creases, and the corners.
+// fcm::validate_psc). Inside test, nearest points on patches and creases, the corners, the
+// crossings of a segment or ray with the surface (the dual edges of restricted facets), and
+// which patches meet at a crease or corner.
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -15,6 +18,10 @@ struct SurfacePoint {
   double distance = 0;  // Euclidean distance from the query point
 };
 
+// Where a site lies: on a corner (B-rep vertex), a crease (B-rep edge), a patch (B-rep face) or
+// inside the volume.
+enum class SiteKind { corner = 0, crease = 1, patch = 2, interior = 3 };
+
 struct Corner {
   Vec3 point;
   int ref = 0;  // B-rep vertex index
@@ -26,6 +33,13 @@ class Domain {
   ~Domain();
 
   bool inside(const Vec3& p) const;
+  // Every point where the segment [a, b] / the ray from `origin` along `direction` meets the
+  // surface, with the patch there (`feature`); a piece lying in a triangle gives both its ends.
+  void crossings(const Vec3& a, const Vec3& b, std::vector<SurfacePoint>& hits) const;
+  void ray_crossings(const Vec3& origin, const Vec3& direction, std::vector<SurfacePoint>& hits) const;
+  // Whether a site of this kind on this feature lies on `patch`: a crease or corner lies on
+  // every patch meeting there.
+  bool feature_on_patch(SiteKind kind, int feature, int patch) const;
   SurfacePoint nearest_on_patches(const Vec3& p) const;
   bool has_creases() const;
   SurfacePoint nearest_on_creases(const Vec3& p) const;
@@ -40,10 +54,12 @@ class Domain {
 
  private:
   struct Trees;
+  void add_patch_incidence(const fcm::MeditMesh& psc);
   std::unique_ptr<Trees> trees_;
   std::vector<Corner> corners_;
   std::vector<Segment> segments_;
   std::vector<SurfacePoint> crease_vertices_;
+  std::map<int, std::vector<int>> patches_of_crease_, patches_of_corner_;  // sorted patch ids
   Vec3 box_min_, box_max_;
 };
 

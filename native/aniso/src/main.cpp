@@ -124,6 +124,7 @@ int run(const CommandLine& cl) {
   fcm::Statistics statistics;
   statistics.set("status_limit", report.limit_reached ? 1 : 0);
   statistics.set("inconsistent_stars", double(stars.inconsistent_stars()));
+  statistics.set("restricted_facets_inconsistent", double(stars.inconsistent_facets()));
   statistics.set("sites", double(stars.size()));
   fcm::MeditMesh mesh = aniso::merged_mesh(stars, statistics);
   long collapses = 0, flips = 0, moves = 0;
@@ -138,8 +139,8 @@ int run(const CommandLine& cl) {
   statistics.set("optimization_moves", double(moves));
   statistics.set("vertices", double(mesh.vertex_count()));
   statistics.set("tets", double(mesh.tetrahedron_count()));
-  for (int rule = 1; rule <= 5; ++rule)
-    statistics.set("insertions_rule" + std::to_string(rule), double(report.insertions[rule]));
+  for (int rule = aniso::surface_ball; rule < aniso::rule_count; ++rule)
+    statistics.set(aniso::insertions_key(aniso::Rule(rule)), double(report.insertions[rule]));
   statistics.set("abandoned_cells", double(report.abandoned));
   statistics.set("pick_valid_fallbacks", double(report.pick_fallbacks));
   aniso::add_metric_statistics(mesh, *field, statistics);

@@ -92,20 +92,35 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
       entry.second = {t[f[0]], t[f[1]], t[f[2]], 0};
     }
   }
-  double off_surface = 0;
+  double off_surface = 0, not_restricted = 0, off_patch = 0;
   std::map<std::pair<int, int>, std::vector<int>> patches_of_edge;
   for (const auto& [sorted, entry] : faces) {
     if (entry.first != 1) continue;
     const auto& f = entry.second;
-    Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
-    SurfacePoint nearest = domain.nearest_on_patches(centroid);
+    int ids[3] = {site_of[std::size_t(f[0])], site_of[std::size_t(f[1])], site_of[std::size_t(f[2])]};
+    // A boundary triangle is a restricted boundary facet and takes the patch its dual crosses;
+    // one that is not (left by the merge of inconsistent stars) takes the nearest patch.
+    FaceKey key = make_face_key(ids[0], ids[1], ids[2]);
+    int patch;
+    if (const auto* owners = stars.facet_owners(key)) {
+      patch = stars.restricted_facet(owners->front(), key)->patch;
+    } else {
+      ++not_restricted;
+      Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
+      patch = domain.nearest_on_patches(centroid).feature;
+    }
     // The cavity fill's test, relative to the triangle's size: a chord of a curved patch is on it.
-    if (!on_surface(stars, site_of[std::size_t(f[0])], site_of[std::size_t(f[1])], site_of[std::size_t(f[2])])) ++off_surface;
+    if (!on_surface(stars, ids[0], ids[1], ids[2])) ++off_surface;
+    for (int id : ids)
+      if (!domain.feature_on_patch(stars.site(id).kind, stars.site(id).feature, patch)) {
+        ++off_patch;
+        break;
+      }
     mesh.triangles.insert(mesh.triangles.end(), {f[0], f[1], f[2]});
-    mesh.triangle_refs.push_back(nearest.feature);
+    mesh.triangle_refs.push_back(patch);
     for (int i = 0; i < 3; ++i) {
       int a = f[i], b = f[(i + 1) % 3];
-      patches_of_edge[{std::min(a, b), std::max(a, b)}].push_back(nearest.feature);
+      patches_of_edge[{std::min(a, b), std::max(a, b)}].push_back(patch);
     }
   }
   // Crease edges: between two patches, both ends on creases or corners.
@@ -124,6 +139,8 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
   }
   statistics.set("boundary_triangles", double(mesh.triangle_count()));
   statistics.set("boundary_triangles_off_surface", off_surface);
+  statistics.set("boundary_triangles_not_restricted", not_restricted);
+  statistics.set("boundary_triangles_off_patch", off_patch);
   statistics.set("crease_edges", double(mesh.edge_count()));
   statistics.set("corners", double(mesh.corners.size()));
   return mesh;

@@ -2,8 +2,10 @@
 // Output (paper section 4.3): once the stars are consistent, the cells held by all four of their
 // vertices' stars form the mesh. Inconsistent cells left by the guards of refinement.h (counted
 // in STATS) are merged greedily where they fit face to face, most-held first; the cavities still
-// open after that are filled (cavity_fill.h). Boundary triangles (faces of one merged cell) take the patch of
-// the nearest PSC triangle; boundary edges between two patches whose ends lie on creases take the
+// open after that are filled (cavity_fill.h). Boundary triangles (faces of one merged cell) are
+// restricted boundary facets and take the patch their dual crosses (counted in STATS when not:
+// boundary_triangles_not_restricted, and when a vertex is off that patch:
+// boundary_triangles_off_patch); boundary edges between two patches whose ends lie on creases take the
 // nearest crease's id; corners keep their B-rep vertex. Measures follow DESIGN.md section 7.
 #include "fcm/medit_mesh.h"
 #include "fcm/mesher.h"

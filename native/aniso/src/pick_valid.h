@@ -21,10 +21,10 @@ class PointPicker {
  public:
   PointPicker(StarSet& stars, const Parameters& parameters);
 
-  // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m);
+  // Moves p onto the patch / crease it encroaches on (within boundary_snap * max(scale, 1) in metric m);
   // false when p falls onto a corner's neighbourhood or too close to an existing site.
   bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
-  // The point itself (rule 1's circumcenter, rule 5's surface point), placed as by `place` with
+  // The point itself (rule 1's circumcenter, a restricted facet's surface point), placed as by `place` with
   // `scale` the cell's radius; not valid if unusable.
   Candidate at(const Vec3& p, const Metric& m, double scale);
   Candidate pick_valid(const StarCell& cell, const Metric& m);

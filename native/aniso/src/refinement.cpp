@@ -3,16 +3,28 @@
 #include "cavity_fill.h"
 
 #include <algorithm>
-#include <optional>
 #include <queue>
 #include <unordered_set>
 
 namespace aniso {
 
+std::string insertions_key(Rule rule) {
+  switch (rule) {
+    case surface_ball: return "insertions_surface_ball";
+    case surface_patch: return "insertions_surface_patch";
+    case surface_distance: return "insertions_surface_distance";
+    case surface_inconsistent: return "insertions_surface_inconsistent";
+    default: return "insertions_rule" + std::to_string(int(rule) - int(cell_size) + 1);
+  }
+}
+
 namespace {
 
+// A bad cell, or a bad restricted facet (its sorted ids in key[0..2], key[3] = kFacet).
+constexpr int kFacet = -1;
+
 struct Entry {
-  int rule;
+  Rule rule;
   double radius;
   int star;
   TetKey key;
@@ -22,15 +34,31 @@ struct Entry {
   }
 };
 
+FaceKey face_of(const TetKey& key) { return {key[0], key[1], key[2]}; }
+TetKey entry_key(const FaceKey& f) { return {f[0], f[1], f[2], kFacet}; }
+
 class Refiner {
  public:
   Refiner(StarSet& stars, const Parameters& parameters)
       : stars_(stars), parameters_(parameters), picker_(stars, parameters) {}
 
-  // The first rule (1-4) that applies to `cell` of star v, 0 if none.
-  int rule_for(int v, const StarCell& cell) const {
+  // The first surface rule that applies to a restricted facet.
+  Rule rule_for(const StarFacet& facet) const {
+    if (facet.radius > parameters_.alpha0) return surface_ball;
+    for (int id : facet.key) {
+      const Site& s = stars_.site(id);
+      if (!stars_.domain().feature_on_patch(s.kind, s.feature, facet.patch)) return surface_patch;
+    }
+    if (!on_surface(stars_, facet.key[0], facet.key[1], facet.key[2])) return surface_distance;
+    if (!stars_.facet_consistent(facet.key) && facet.radius >= parameters_.inconsistency_min_radius)
+      return surface_inconsistent;
+    return no_rule;
+  }
+
+  // The first cell rule that applies to restricted cell `cell` of star v.
+  Rule rule_for(int v, const StarCell& cell) const {
     const Site& center = stars_.site(v);
-    if (cell.radius >= parameters_.alpha0) return 1;
+    if (cell.radius >= parameters_.alpha0) return cell_size;
     Vec3 p[4];
     double distortion = 1.0;
     for (int i = 0; i < 4; ++i) {
@@ -38,66 +66,97 @@ class Refiner {
       p[i] = s.point;
       if (cell.key[i] != v) distortion = std::max(distortion, aniso::distortion(center.metric, s.metric));
     }
-    if (distortion > parameters_.gamma0) return 1;
+    if (distortion > parameters_.gamma0) return cell_size;
     CellShape shape = shape_in_metric(p, center.metric);
-    if (cell.radius > parameters_.rho0 * shape.shortest_edge) return 2;
+    if (cell.radius > parameters_.rho0 * shape.shortest_edge) return cell_radius_edge;
     if ((shape.sliverity < parameters_.sigma0 || shape.mean_ratio < parameters_.quality0) &&
         cell.radius >= parameters_.sliver_min_radius)
-      return 3;
+      return cell_sliver;
     if (!stars_.consistent(cell.key) && cell.radius >= parameters_.inconsistency_min_radius &&
         distortion <= parameters_.inconsistency_max_distortion)
-      return 4;
-    if (off_surface_boundary_face(cell)) return 5;
-    return 0;
-  }
-
-  // Rule 5: the patch point nearest to a face of `cell` that bounds the domain (just beyond it
-  // is outside Omega) without lying on a patch, i.e. the cell cuts across a concave part of the
-  // surface (a hole) or reaches over a thin wall. Inserting that point is the surface refinement
-  // of Delaunay meshing (a restricted facet's surface point): the faces there end up on patches.
-  std::optional<Vec3> off_surface_boundary_face(const StarCell& cell) const {
-    const Domain& domain = stars_.domain();
-    Vec3 p[4];
-    double longest = 0;
-    for (int i = 0; i < 4; ++i) p[i] = stars_.site(cell.key[i]).point;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, (p[i] - p[j]).norm());
-    for (int opposite = 0; opposite < 4; ++opposite) {
-      int f[3], n = 0;
-      for (int i = 0; i < 4; ++i)
-        if (i != opposite) f[n++] = i;
-      Vec3 centroid = (p[f[0]] + p[f[1]] + p[f[2]]) / 3.0;
-      SurfacePoint nearest = domain.nearest_on_patches(centroid);
-      if (nearest.distance > longest) continue;  // far from the surface: an inner face
-      if (on_surface(stars_, cell.key[f[0]], cell.key[f[1]], cell.key[f[2]])) continue;
-      Vec3 normal = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
-      if (normal.dot(p[opposite] - p[f[0]]) > 0) normal = -normal;
-      Vec3 beyond = centroid + (1e-3 * longest / std::max(normal.norm(), 1e-300)) * normal;
-      if (!domain.inside(beyond)) return nearest.point;
-    }
-    return std::nullopt;
+      return cell_inconsistent;
+    return no_rule;
   }
 
   void push_star(int v) {
+    for (const StarFacet& facet : stars_.star(v).facets) {
+      Rule rule = rule_for(facet);
+      if (rule) queue_.push({rule, facet.radius, v, entry_key(facet.key)});
+    }
     for (const StarCell& cell : stars_.star(v).cells) {
       if (!cell.in_domain) continue;
-      int rule = rule_for(v, cell);
+      Rule rule = rule_for(v, cell);
       if (rule) queue_.push({rule, cell.radius, v, cell.key});
     }
   }
 
+  // A cell or facet whose owners changed may have become inconsistent.
   void push_cell(const TetKey& key) {
     const auto* owners = stars_.owners(key);
     if (!owners || owners->size() == 4) return;
     int v = owners->front();
     const StarCell* cell = find(v, key);
-    if (cell) queue_.push({4, cell->radius, v, key});
+    if (cell) queue_.push({cell_inconsistent, cell->radius, v, key});
+  }
+
+  void push_facet(const FaceKey& key) {
+    const auto* owners = stars_.facet_owners(key);
+    if (!owners || owners->size() == 3) return;
+    int v = owners->front();
+    const StarFacet* facet = stars_.restricted_facet(v, key);
+    if (facet) queue_.push({surface_inconsistent, facet->radius, v, entry_key(key)});
   }
 
   const StarCell* find(int v, const TetKey& key) const {
     for (const StarCell& cell : stars_.star(v).cells)
       if (cell.key == key) return &cell;
     return nullptr;
+  }
+
+  // The rule that applies to the entry's cell or facet now, with the refinement point's
+  // candidate (invalid when none is usable); no_rule when the entry is stale or fine.
+  Rule candidate_for(const Entry& e, Candidate& c) {
+    // A copy: the look-ahead stars of Pick_valid append to the sites, which may reallocate.
+    const Metric m = stars_.site(e.star).metric;
+    if (e.key[3] == kFacet) {
+      const StarFacet* facet = stars_.restricted_facet(e.star, face_of(e.key));
+      if (!facet) return no_rule;
+      Rule rule = rule_for(*facet);
+      if (rule == e.rule) c = picker_.at(facet->surface_point, m, facet->radius);
+      return rule;
+    }
+    const StarCell* cell = find(e.star, e.key);
+    if (!cell || !cell->in_domain) return no_rule;
+    Rule rule = rule_for(e.star, *cell);
+    if (rule != e.rule) return rule;
+    if (rule == cell_size) c = picker_.at(cell->center, m, cell->radius);
+    if (!c.valid) c = picker_.pick_valid(*cell, m);
+    if (c.valid && c.site.kind == SiteKind::interior) {
+      // A volume point in a surface Delaunay ball is traded for the ball's center (Delaunay
+      // refinement's encroachment rule): left inside, it would sit next to the surface, below
+      // the separation the facet's own surface point needs.
+      if (const StarFacet* encroached = encroached_facet(c)) {
+        Candidate surface = picker_.at(encroached->surface_point, stars_.site(encroached->key[0]).metric, encroached->radius);
+        if (surface.valid) c = std::move(surface);
+      }
+    }
+    return rule;
+  }
+
+  // A restricted facet of a star next to the candidate whose surface ball (in that star's
+  // metric) holds the candidate; null if none.
+  const StarFacet* encroached_facet(const Candidate& c) const {
+    for (int u : c.star.link) {
+      const Metric& mu = stars_.site(u).metric;
+      for (const StarFacet& facet : stars_.star(u).facets)
+        if (mu.length(c.site.point - facet.surface_point) < facet.radius) return &facet;
+    }
+    return nullptr;
+  }
+
+  double radius_of(const Entry& e) const {
+    if (e.key[3] == kFacet) return stars_.restricted_facet(e.star, face_of(e.key))->radius;
+    return find(e.star, e.key)->radius;
   }
 
   RefinementReport run(const Progress& progress) {
@@ -107,38 +166,33 @@ class Refiner {
     while (!queue_.empty()) {
       Entry e = queue_.top();
       queue_.pop();
-      const StarCell* cell = find(e.star, e.key);
-      if (!cell || !cell->in_domain) continue;  // stale: the star changed since
       if (abandoned_.count(abandoned_key(e.star, e.key))) continue;
-      int rule = rule_for(e.star, *cell);
-      if (rule == 0) continue;
-      if (rule != e.rule) {
-        queue_.push({rule, cell->radius, e.star, e.key});
-        continue;
-      }
       if (long(stars_.size()) >= parameters_.max_vertices) {
         report.limit_reached = true;
         break;
       }
-      // A copy: the look-ahead stars of Pick_valid append to the sites, which may reallocate.
-      const Metric m = stars_.site(e.star).metric;
       Candidate c;
-      if (rule == 1) c = picker_.at(cell->center, m, cell->radius);
-      if (rule == 5) c = picker_.at(*off_surface_boundary_face(*cell), m, cell->radius);
-      if (!c.valid && rule != 5) c = picker_.pick_valid(*cell, m);
+      Rule rule = candidate_for(e, c);
+      if (rule == no_rule) continue;
+      if (rule != e.rule) {
+        queue_.push({rule, radius_of(e), e.star, e.key});
+        continue;
+      }
       if (!c.valid) {
         ++report.abandoned;
         abandoned_.insert(abandoned_key(e.star, e.key));
         continue;
       }
       std::vector<int> seeds(e.key.begin(), e.key.end());
+      seeds.erase(std::remove(seeds.begin(), seeds.end(), kFacet), seeds.end());
       InsertResult inserted = stars_.insert(c.site, seeds, std::move(c.star));
       ++report.insertions[rule];
       for (int v : inserted.changed_stars) push_star(v);
-      for (const TetKey& key : inserted.changed_cells) push_cell(key);
+      for (const TetKey& key : inserted.changed.cells) push_cell(key);
+      for (const FaceKey& key : inserted.changed.facets) push_facet(key);
       if (progress && ++steps % 500 == 0)
         progress("refine", long(stars_.size()), parameters_.max_vertices,
-                 "rule " + std::to_string(rule) + ", queue " + std::to_string(queue_.size()));
+                 insertions_key(rule) + ", queue " + std::to_string(queue_.size()));
     }
     report.pick_fallbacks = picker_.fallbacks();
     return report;
@@ -149,9 +203,9 @@ class Refiner {
   const Parameters& parameters_;
   PointPicker picker_;
   std::priority_queue<Entry> queue_;
-  // (star, cell) pairs no refinement point was found for: not tried again while the cell lives
-  // (retrying after every change around it was most of the run time on a thin plate), so the
-  // attempts are bounded by the cells ever created.
+  // (star, cell or facet) pairs no refinement point was found for: not tried again while they
+  // live (retrying after every change around it was most of the run time on a thin plate), so
+  // the attempts are bounded by the cells and facets ever created.
   std::unordered_set<std::array<int, 5>, IdArrayHash> abandoned_;
   static std::array<int, 5> abandoned_key(int star, const TetKey& k) { return {star, k[0], k[1], k[2], k[3]}; }
 };

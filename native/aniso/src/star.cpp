@@ -11,10 +11,31 @@ TetKey make_key(int a, int b, int c, int d) {
   return k;
 }
 
+FaceKey make_face_key(int a, int b, int c) {
+  FaceKey k{a, b, c};
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
 bool Star::in_conflict(const Vec3& p, const Metric& m) const {
   for (const StarCell& cell : cells)
     if (m.length(p - cell.center) < cell.radius * (1.0 - 1e-12)) return true;
+  if (hull.empty()) return false;
+  Vec3 q = m.stretched(p);
+  for (const HullFacet& facet : hull) {
+    // The plane test with a tolerance: sites on a planar patch are on it up to rounding.
+    double above = (q - facet.point).dot(facet.normal), tolerance = 1e-9 * facet.radius;
+    if (above > tolerance || (above > -tolerance && (q - facet.center).norm() < facet.radius)) return true;
+  }
   return false;
+}
+
+HullFacet hull_facet(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& apex) {
+  Vec3 u = b - a, v = c - a, n = u.cross(v);
+  // Circumcenter of the triangle: a + (|u|^2 (v x n) + |v|^2 (n x u)) / (2 |n|^2).
+  Vec3 center = a + (u.squaredNorm() * v.cross(n) + v.squaredNorm() * n.cross(u)) / (2.0 * n.squaredNorm());
+  if (n.dot(apex - a) > 0) n = -n;
+  return {a, n.normalized(), center, (center - a).norm()};
 }
 
 bool metric_circumcenter(const Vec3 p[4], const Metric& m, Vec3& center, double& radius) {

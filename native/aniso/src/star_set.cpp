@@ -3,6 +3,7 @@
 #include "delaunay_types.h"
 
 #include <algorithm>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace aniso {
@@ -69,6 +70,53 @@ int StarSet::add_site(const Site& site) {
   return id;
 }
 
+namespace {
+// The facets through the hub whose dual Voronoi edge in M_v crosses the surface. The dual of a
+// facet between two cells with circumcenters is the segment joining them; next to the hull or to
+// a flat cell (whose circumcenter is at infinity) it is the ray from the other cell's
+// circumcenter, perpendicular to the facet in stretched space, away from that cell.
+void add_restricted_facets(const StarSet& stars, Delaunay::Vertex_handle hub,
+                           const std::vector<Delaunay::Cell_handle>& cells,
+                           const std::unordered_map<Delaunay::Cell_handle, std::size_t>& cell_index, Star& star) {
+  auto site = [&](int id) -> const Site& { return stars.site(id); };
+  const Metric& m = site(hub->info()).metric;
+  std::unordered_set<FaceKey, IdArrayHash> seen;
+  std::vector<SurfacePoint> hits;
+  for (auto cell : cells) {
+    auto own = cell_index.find(cell);
+    if (own == cell_index.end()) continue;
+    const StarCell& sc = star.cells[own->second];
+    for (int i = 0; i < 4; ++i) {
+      if (cell->vertex(i) == hub) continue;
+      int f[3], n = 0;
+      for (int k = 0; k < 4; ++k)
+        if (k != i) f[n++] = cell->vertex(k)->info();
+      FaceKey key = make_face_key(f[0], f[1], f[2]);
+      if (!seen.insert(key).second) continue;
+      hits.clear();
+      auto other = cell_index.find(cell->neighbor(i));
+      if (other != cell_index.end()) {
+        stars.domain().crossings(sc.center, star.cells[other->second].center, hits);
+      } else {
+        Vec3 a = m.stretched(site(f[0]).point), b = m.stretched(site(f[1]).point), d = m.stretched(site(f[2]).point);
+        Vec3 normal = (b - a).cross(d - a);
+        if (normal.dot(m.stretched(site(cell->vertex(i)->info()).point) - a) > 0) normal = -normal;
+        stars.domain().ray_crossings(sc.center, m.inverse_stretch() * normal, hits);
+      }
+      if (hits.empty()) continue;
+      StarFacet facet{key, Vec3::Zero(), -1.0, 0};
+      for (const SurfacePoint& hit : hits) {
+        double radius = m.length(hit.point - site(f[0]).point);
+        if (radius > facet.radius) facet = {key, hit.point, radius, hit.feature};
+      }
+      star.facets.push_back(facet);
+    }
+  }
+  std::sort(star.facets.begin(), star.facets.end(), [](const StarFacet& a, const StarFacet& b) { return a.key < b.key; });
+}
+
+}  // namespace
+
 Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
   const Site& c = site(center);
   std::vector<std::pair<Kernel::Point_3, int>> stretched;
@@ -93,6 +141,7 @@ Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
   std::vector<Delaunay::Cell_handle> cells;
   dt.incident_cells(hub, std::back_inserter(cells));
   std::unordered_set<int> link;
+  std::unordered_map<Delaunay::Cell_handle, std::size_t> cell_index;  // cells with a circumcenter
   for (auto cell : cells) {
     if (dt.is_infinite(cell)) {
       // A hull facet of the local triangulation: the domain's boundary when its three vertices
@@ -107,28 +156,34 @@ Star StarSet::build_star(int center, const std::vector<int>& candidates) const {
         extent = std::max(extent, c.metric.length(site(v->info()).point - c.point));
       }
       if (!on_boundary) star.hull_extent = std::max(star.hull_extent, extent);
+      int at = cell->index(dt.infinite_vertex());
+      auto q = [&](int i) { return c.metric.stretched(site(cell->vertex((at + i) % 4)->info()).point); };
+      auto inner = cell->neighbor(at);
+      star.hull.push_back(hull_facet(q(1), q(2), q(3), c.metric.stretched(site(inner->vertex(inner->index(cell))->info()).point)));
       continue;
     }
-    int ids[4];
+    StarCell sc;
+    sc.key = make_key(cell->vertex(0)->info(), cell->vertex(1)->info(), cell->vertex(2)->info(), cell->vertex(3)->info());
+    // In key order: stars of one metric compute the same circumcenter to the last bit, so they
+    // agree on whether it is inside when it lies on the surface (cospherical sites on a face).
     Vec3 p[4];
     for (int i = 0; i < 4; ++i) {
-      ids[i] = cell->vertex(i)->info();
-      p[i] = site(ids[i]).point;
-      if (ids[i] != center) link.insert(ids[i]);
+      p[i] = site(sc.key[i]).point;
+      if (sc.key[i] != center) link.insert(sc.key[i]);
     }
-    StarCell sc;
-    sc.key = make_key(ids[0], ids[1], ids[2], ids[3]);
     // A flat cell: four sites of one planar patch, off their plane by rounding only (snapped
     // sites). It has no circumball and no volume, and lies on the surface, not in the domain:
     // it is left out of the star (its vertices stay in the link). Counting it as an inexact star
     // grew the search to the whole part for every star on a flat face (a thin plate).
     if (!metric_circumcenter(p, c.metric, sc.center, sc.radius)) continue;
-    sc.in_domain = domain_.inside(0.25 * (p[0] + p[1] + p[2] + p[3]));
+    sc.in_domain = domain_.inside(sc.center);
     // Only restricted cells must be certified Delaunay: the cells out of the domain across a
     // concave boundary (a hole) have huge circumballs and would grow the search to the whole part.
     if (sc.in_domain) star.reach = std::max(star.reach, c.metric.length(sc.center - c.point) + sc.radius);
+    cell_index[cell] = star.cells.size();
     star.cells.push_back(sc);
   }
+  add_restricted_facets(*this, hub, cells, cell_index, star);
   star.link.assign(link.begin(), link.end());
   std::sort(star.link.begin(), star.link.end());
   return star;
@@ -158,33 +213,53 @@ Star StarSet::star_from_neighbourhood(int center, double radius) const {
   }
 }
 
-void StarSet::replace_star(int center, Star star, std::vector<TetKey>& changed) {
-  Star& old = stars_[std::size_t(center)];
-  std::unordered_set<TetKey, IdArrayHash> kept;
-  for (const StarCell& cell : star.cells)
-    if (cell.in_domain) kept.insert(cell.key);
-  for (const StarCell& cell : old.cells) {
-    if (!cell.in_domain || kept.count(cell.key)) continue;
-    auto it = owners_.find(cell.key);
-    if (it == owners_.end()) continue;
+namespace {
+// Updates `owners` (key -> the stars holding it) for star `center` going from holding `before`
+// to holding `after`, appending every key whose owner list changed to `changed`.
+template <class Key>
+void update_owners(std::unordered_map<Key, std::vector<int>, IdArrayHash>& owners, int center,
+                   const std::vector<Key>& before, const std::vector<Key>& after, std::vector<Key>& changed) {
+  std::unordered_set<Key, IdArrayHash> kept(after.begin(), after.end());
+  for (const Key& key : before) {
+    if (kept.count(key)) continue;
+    auto it = owners.find(key);
+    if (it == owners.end()) continue;
     auto& list = it->second;
     list.erase(std::remove(list.begin(), list.end(), center), list.end());
-    changed.push_back(cell.key);
-    if (list.empty()) owners_.erase(it);
+    changed.push_back(key);
+    if (list.empty()) owners.erase(it);
   }
-  std::unordered_set<TetKey, IdArrayHash> before;
-  for (const StarCell& cell : old.cells)
-    if (cell.in_domain) before.insert(cell.key);
-  for (const StarCell& cell : star.cells) {
-    if (!cell.in_domain || before.count(cell.key)) continue;
-    owners_[cell.key].push_back(center);
-    changed.push_back(cell.key);
+  std::unordered_set<Key, IdArrayHash> held(before.begin(), before.end());
+  for (const Key& key : after) {
+    if (held.count(key)) continue;
+    owners[key].push_back(center);
+    changed.push_back(key);
   }
+}
+
+std::vector<TetKey> restricted_cells(const Star& star) {
+  std::vector<TetKey> keys;
+  for (const StarCell& cell : star.cells)
+    if (cell.in_domain) keys.push_back(cell.key);
+  return keys;
+}
+
+std::vector<FaceKey> facet_keys(const Star& star) {
+  std::vector<FaceKey> keys;
+  for (const StarFacet& facet : star.facets) keys.push_back(facet.key);
+  return keys;
+}
+}  // namespace
+
+void StarSet::replace_star(int center, Star star, Changes& changed) {
+  Star& old = stars_[std::size_t(center)];
+  update_owners(owners_, center, restricted_cells(old), restricted_cells(star), changed.cells);
+  update_owners(facet_owners_, center, facet_keys(old), facet_keys(star), changed.facets);
   old = std::move(star);
 }
 
 void StarSet::build_all_stars(const std::function<void(std::size_t)>& progress) {
-  std::vector<TetKey> changed;
+  Changes changed;
   for (std::size_t v = 0; v < sites_.size(); ++v) {
     replace_star(int(v), star_from_neighbourhood(int(v), kFirstSearchRadius), changed);
     if (progress && v % 256 == 0) progress(v);
@@ -224,10 +299,15 @@ std::vector<int> StarSet::stars_in_conflict(const Vec3& p, const std::vector<int
 
 InsertResult StarSet::insert(const Site& new_site, const std::vector<int>& seeds, Star own_star) {
   InsertResult result;
-  std::vector<int> conflicting = stars_in_conflict(new_site.point, seeds);
+  // The new site's neighbours seed the search too: the stars that take it are (in a constant
+  // metric exactly) those of its link, and the refinement point may have been moved onto the
+  // surface away from the cell or facet that asked for it, out of the seeds' circumballs.
+  std::vector<int> starts = seeds;
+  starts.insert(starts.end(), own_star.link.begin(), own_star.link.end());
+  std::vector<int> conflicting = stars_in_conflict(new_site.point, starts);
   int id = add_site(new_site);
   result.site = id;
-  replace_star(id, std::move(own_star), result.changed_cells);
+  replace_star(id, std::move(own_star), result.changed);
   result.changed_stars.push_back(id);
   // By Bowyer-Watson, the new cells of S_w are p joined to facets of old cells of S_w: the old
   // link plus p are all the candidates S_w needs.
@@ -237,7 +317,7 @@ InsertResult StarSet::insert(const Site& new_site, const std::vector<int>& seeds
     candidates.push_back(id);
     Star rebuilt = build_star(w, candidates);
     rebuilt.exact = rebuilt.exact && star(w).exact;
-    replace_star(w, std::move(rebuilt), result.changed_cells);
+    replace_star(w, std::move(rebuilt), result.changed);
     result.changed_stars.push_back(w);
   }
   return result;
@@ -246,6 +326,28 @@ InsertResult StarSet::insert(const Site& new_site, const std::vector<int>& seeds
 const std::vector<int>* StarSet::owners(const TetKey& key) const {
   auto it = owners_.find(key);
   return it == owners_.end() ? nullptr : &it->second;
+}
+
+const std::vector<int>* StarSet::facet_owners(const FaceKey& key) const {
+  auto it = facet_owners_.find(key);
+  return it == facet_owners_.end() ? nullptr : &it->second;
+}
+
+bool StarSet::facet_consistent(const FaceKey& key) const {
+  const auto* list = facet_owners(key);
+  return list && list->size() == 3;
+}
+
+const StarFacet* StarSet::restricted_facet(int star_id, const FaceKey& key) const {
+  const auto& facets = star(star_id).facets;
+  auto it = std::lower_bound(facets.begin(), facets.end(), key,
+                             [](const StarFacet& f, const FaceKey& k) { return f.key < k; });
+  return it != facets.end() && it->key == key ? &*it : nullptr;
+}
+
+std::size_t StarSet::inconsistent_facets() const {
+  return std::size_t(std::count_if(facet_owners_.begin(), facet_owners_.end(),
+                                   [](const auto& entry) { return entry.second.size() < 3; }));
 }
 
 bool StarSet::consistent(const TetKey& key) const {

@@ -2,7 +2,8 @@
 // The star set {S_v} (paper section 3.1) and Insert (Algorithm 1): a new site is inserted into
 // every star that has a cell in conflict with it, and gets its own star. Stars are kept per
 // vertex, each computed in its own stretched space; `owners` maps every restricted cell to the
-// stars holding it, so a cell is consistent when all four of its vertices' stars hold it.
+// stars holding it, so a cell is consistent when all four of its vertices' stars hold it, and
+// `facet_owners` does the same for restricted boundary facets (consistent when held by three).
 #include <unordered_map>
 #include <vector>
 
@@ -11,8 +12,6 @@
 #include "star.h"
 
 namespace aniso {
-
-enum class SiteKind { corner = 0, crease = 1, patch = 2, interior = 3 };
 
 struct Site {
   Vec3 point;
@@ -38,10 +37,16 @@ class PointGrid {
   std::vector<Vec3> points_;
 };
 
+// Restricted cells and restricted boundary facets whose owner set changed.
+struct Changes {
+  std::vector<TetKey> cells;
+  std::vector<FaceKey> facets;
+};
+
 struct InsertResult {
   int site = -1;
   std::vector<int> changed_stars;   // the new star and every star that took the site
-  std::vector<TetKey> changed_cells;  // restricted cells whose owner set changed
+  Changes changed;
 };
 
 class StarSet {
@@ -69,6 +74,12 @@ class StarSet {
   InsertResult insert(const Site& site, const std::vector<int>& seeds, Star own_star);
 
   const std::vector<int>* owners(const TetKey& key) const;
+  // Restricted boundary facets: the stars holding one, whether all three of its vertices' stars
+  // do, the facet as star `star` holds it (null if not), and how many are held by some only.
+  const std::vector<int>* facet_owners(const FaceKey& key) const;
+  bool facet_consistent(const FaceKey& key) const;
+  const StarFacet* restricted_facet(int star, const FaceKey& key) const;
+  std::size_t inconsistent_facets() const;
   bool consistent(const TetKey& key) const;
   std::size_t inconsistent_stars() const;
   std::vector<TetKey> consistent_cells() const;
@@ -78,7 +89,7 @@ class StarSet {
  private:
   Star build_star(int center, const std::vector<int>& candidates) const;
   Star star_from_neighbourhood(int center, double radius) const;
-  void replace_star(int center, Star star, std::vector<TetKey>& changed);
+  void replace_star(int center, Star star, Changes& changed);
 
   const Domain& domain_;
   const MetricField& field_;
@@ -86,6 +97,7 @@ class StarSet {
   std::vector<Star> stars_;
   PointGrid grid_;
   std::unordered_map<TetKey, std::vector<int>, IdArrayHash> owners_;
+  std::unordered_map<FaceKey, std::vector<int>, IdArrayHash> facet_owners_;
 };
 
 }  // namespace aniso
