@@ -31,6 +31,10 @@ double parse_positive(const std::string& option, const char* text) {
   return parse_double(option, text, "a positive number", [](double v) { return v > 0; });
 }
 
+double parse_non_negative(const std::string& option, const char* text) {
+  return parse_double(option, text, "a non-negative number", [](double v) { return v >= 0; });
+}
+
 long parse_count(const std::string& option, const char* text) {
   char* end = nullptr;
   long value = std::strtol(text, &end, 10);

@@ -28,7 +28,7 @@ const char* kUsage =
     "                 [--alpha0 R] [--gamma0 G] [--rho0 R] [--sigma0 S] [--quality0 Q] [--sliver-min-radius R]\n"
     "                 [--inconsistency-min-radius R] [--inconsistency-max-distortion G] [--delta D] [--beta B]\n"
     "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F]\n"
-    "                 [--crease-spacing L] [--seed N] [--max-vertices N] [--optimization-rounds N]\n"
+    "                 [--crease-spacing L] [--metric-step S] [--seed N] [--max-vertices N] [--optimization-rounds N]\n"
     "       fcm-aniso --version\n";
 
 struct CommandLine {
@@ -68,6 +68,7 @@ CommandLine parse(int argc, char** argv) {
     else if (arg == "--min-separation") p.min_separation = parse_positive(arg, value());
     else if (arg == "--boundary-snap") p.boundary_snap = parse_positive(arg, value());
     else if (arg == "--crease-spacing") p.crease_spacing = parse_positive(arg, value());
+    else if (arg == "--metric-step") p.metric_step = parse_non_negative(arg, value());
     else if (arg == "--seed") p.seed = unsigned(parse_count(arg, value()));
     else if (arg == "--max-vertices") p.max_vertices = parse_count(arg, value());
     else if (arg == "--optimization-rounds") p.optimization_rounds = int(parse_count(arg, value()));
@@ -112,8 +113,9 @@ int run(const CommandLine& cl) {
   print_progress("validate", 0, 1, "checking the PSC");
   fcm::validate_psc(psc);
   auto field = metric_field(cl);
+  auto site_field = aniso::quantized_metric_field(*field, cl.parameters.metric_step);
   aniso::Domain domain(psc);
-  aniso::StarSet stars(domain, *field);
+  aniso::StarSet stars(domain, *site_field);
   print_progress("initialize", 0, 1, "sampling corners and creases in the metric");
   aniso::add_initial_sites(stars, cl.parameters);
   stars.build_all_stars(nullptr);

@@ -127,4 +127,26 @@ std::unique_ptr<MetricField> background_metric_field(const std::string& mesh_pat
   return std::make_unique<BackgroundField>(points, std::move(logs));
 }
 
+namespace {
+class QuantizedField : public MetricField {
+ public:
+  QuantizedField(const MetricField& field, double step) : field_(field), step_(step) {}
+  Metric at(const Vec3& x) const override {
+    Metric m = field_.at(x);
+    if (step_ <= 0) return m;
+    Mat3 log_m = symmetric_log(m.matrix());
+    Mat3 rounded = (log_m / step_).array().round().matrix() * step_;
+    return Metric(symmetric_exp(0.5 * (rounded + rounded.transpose())));
+  }
+
+ private:
+  const MetricField& field_;
+  double step_;
+};
+}  // namespace
+
+std::unique_ptr<MetricField> quantized_metric_field(const MetricField& field, double step) {
+  return std::make_unique<QuantizedField>(field, step);
+}
+
 }  // namespace aniso

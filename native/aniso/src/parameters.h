@@ -33,8 +33,10 @@ struct Parameters {
   double cosphericity = 1.03;   // quasi-cospherical: a site within [1/g, g] r' of a circumcenter
   int pick_tries = 12;          // random points tried by Pick_valid
   double min_separation = 0.2;  // metric distance under which no site is inserted
-  double boundary_snap = 0.5;   // x max(r_v, 1): refinement points this close to the surface go onto it
+  double boundary_snap = 0.5;   // x r_v: refinement points this close to a crease go onto it;
+                                // x max(r_v, 1) for the surface
   double crease_spacing = 1.0;  // metric length between the initial crease samples
+  double metric_step = 0.1;     // sites take the field with log M rounded to this (metric_field.h)
   unsigned seed = 0;
   long max_vertices = 2000000;
   int optimization_rounds = 3;  // rounds of flips (metric_flips.h) and smoothing (metric_smoothing.h)

@@ -10,12 +10,13 @@ PointPicker::PointPicker(StarSet& stars, const Parameters& parameters)
 
 bool PointPicker::place(const Vec3& p, const Metric& m, double scale, Site& site) const {
   const Domain& domain = stars_.domain();
-  // At least half a unit edge: an interior site nearer the surface than that makes flat cells
-  // and restricted facets through it whose surface points are too close to be inserted.
-  const double snap = parameters_.boundary_snap * std::max(scale, 1.0);
+  const double snap = parameters_.boundary_snap * scale;
+  // Onto the surface from at least half a unit edge: an interior site nearer than that makes
+  // flat cells and restricted facets through it whose surface points are too close to insert.
+  const double surface_snap = parameters_.boundary_snap * std::max(scale, 1.0);
   site = Site{p, Metric(), SiteKind::interior, 0};
   SurfacePoint patch = domain.nearest_on_patches(p);
-  if (!domain.inside(p) || m.length(patch.point - p) < snap) {
+  if (!domain.inside(p) || m.length(patch.point - p) < surface_snap) {
     site.point = patch.point;
     site.kind = SiteKind::patch;
     site.feature = patch.feature;

@@ -21,7 +21,8 @@ class PointPicker {
  public:
   PointPicker(StarSet& stars, const Parameters& parameters);
 
-  // Moves p onto the patch / crease it encroaches on (within boundary_snap * max(scale, 1) in metric m);
+  // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m; onto
+  // the surface from boundary_snap * max(scale, 1));
   // false when p falls onto a corner's neighbourhood or too close to an existing site.
   bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
   // The point itself (rule 1's circumcenter, a restricted facet's surface point), placed as by `place` with

@@ -2,11 +2,16 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(ANISO_PSC_DIR ${CMAKE_BINARY_DIR}/tests/psc)
 
-function(aniso_check name input)
+function(aniso_check_file name input_path)
   add_test(NAME ${name}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_aniso.py --fcm-aniso $<TARGET_FILE:fcm-aniso>
-                   --input ${ANISO_PSC_DIR}/${input}.mesh --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
-  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED psc_inputs TIMEOUT 120)
+                   --input ${input_path} --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+endfunction()
+
+function(aniso_check name input)
+  aniso_check_file(${name} ${ANISO_PSC_DIR}/${input}.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED psc_inputs)
 endfunction()
 
 # The 10 mm cube: isotropic (h = 2) and stretched 4:1 (h = 2, 2, 0.5); zero inconsistent stars.
@@ -32,13 +37,20 @@ aniso_check(aniso_l_prism_closed l_prism --args "--metric 0.25,0,0,0.25,0,0.25" 
 aniso_check(aniso_l_prism_unoptimized l_prism --args "--metric 0.25,0,0,0.25,0,0.25 --optimization-rounds 0"
             --allow-inconsistent-stars --expect-stat "metric_quality_min<=0.25")
 # The washer (a bore: a concave curved patch, as issue 4's plate) at sizes 4, 4, 1 on its 3 mm
-# thickness: cells cutting across the bore left open cavities (volume 27 % short) until rule 5
-# put surface points under their boundary faces.
+# thickness: cells cutting across the bore left open cavities (volume 27 % short) until surface
+# points went under their boundary faces (now the rules of the restricted boundary facets).
 aniso_check(aniso_washer_closed washer --args "--metric 0.0625,0,0,0.0625,0,1" --allow-inconsistent-stars
             --expect-stat "cavities_unfilled=0")
-# Not yet: the cylinder (curved patch) ends in seconds too but its boundary is not quite closed:
-# two triangulations of one curved-surface quad meet there (4 open boundary edges left of 42
-# after the second fill pass).
+# The cylinder (curved patch): with the centroid test two triangulations of one curved-surface
+# quad met there (4 open boundary edges); restricted facets close it.
+aniso_check(aniso_cylinder_closed cylinder --args "--metric 0.25,0,0,0.25,0,0.25"
+            --expect-stat "cavities_unfilled=0")
+# Issue 4's plate with a hole (FreeCAD's tessellation of 100 x 40 x 3 mm, r = 8) at sizes 4, 4, 1:
+# closed, every boundary triangle's vertices on its patch, the restricted facets consistent.
+aniso_check_file(aniso_plate_hole_closed ${CMAKE_SOURCE_DIR}/tests/data/plate_hole.mesh
+                 --args "--metric 0.0625,0,0,0.0625,0,1 --seed 0"
+                 --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_patch=0"
+                 --expect-stat "restricted_facets_inconsistent=0")
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")

@@ -19,6 +19,7 @@ enum ExitCode { kSuccess = 0, kInternal = 1, kGeometry = 2, kParameters = 3, kLi
 
 double parse_number(const std::string& option, const char* text);    // any finite number
 double parse_positive(const std::string& option, const char* text);  // finite and > 0
+double parse_non_negative(const std::string& option, const char* text);  // finite and >= 0
 long parse_count(const std::string& option, const char* text);       // integer >= 0
 
 // The value of an option taking one of a few names (--mode, --batches).
