@@ -184,9 +184,33 @@ struct Fill {
   double worst_quality = -1;
 };
 
-Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence& existing) {
+// Sites no cell holds (their stars agree on none of their cells: a corner at the end of a graded
+// field lost this way took the corner of the part with it).
+std::vector<int> orphan_sites(const StarSet& stars, const std::vector<TetKey>& cells) {
+  std::vector<char> used(stars.size(), 0);
+  for (const TetKey& k : cells)
+    for (int v : k) used[std::size_t(v)] = 1;
+  std::vector<int> orphans;
+  for (std::size_t s = 0; s < stars.size(); ++s)
+    if (!used[s]) orphans.push_back(int(s));
+  return orphans;
+}
+
+// The cavity's vertices: those of its hole faces, and the orphan sites in their bounding box.
+Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence& existing,
+          const std::vector<int>& orphans) {
   std::vector<int> vertices;
-  for (const Hole& h : cavity) vertices.insert(vertices.end(), h.face.begin(), h.face.end());
+  Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
+  for (const Hole& h : cavity)
+    for (int v : h.face) {
+      vertices.push_back(v);
+      low = low.cwiseMin(stars.site(v).point);
+      high = high.cwiseMax(stars.site(v).point);
+    }
+  for (int v : orphans) {
+    const Vec3& p = stars.site(v).point;
+    if ((p.array() >= low.array()).all() && (p.array() <= high.array()).all()) vertices.push_back(v);
+  }
   std::sort(vertices.begin(), vertices.end());
   vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
   // Of the metrics that close the cavity, the one whose worst cell is best.
@@ -271,6 +295,7 @@ FillCounts close_cavities(const StarSet& stars, std::vector<TetKey>& cells,
   counts.removed = long(taken_out.size());
   for (int round = 0; round <= kGrowthRounds; ++round) {
     Incidence faces = incidence_of(cells);
+    std::vector<int> orphans = orphan_sites(stars, cells);
     std::vector<Hole> holes;
     for (const auto& [face, apexes] : faces)
       if (apexes.size() == 1 && !on_surface(stars, face[0], face[1], face[2])) holes.push_back({face, apexes[0]});
@@ -281,7 +306,7 @@ FillCounts close_cavities(const StarSet& stars, std::vector<TetKey>& cells,
     bool last_round = round == kGrowthRounds;
     counts.unfilled = 0;
     for (const auto& cavity : cavities_of(holes)) {
-      Fill f = fill(stars, cavity, faces);
+      Fill f = fill(stars, cavity, faces, orphans);
       if (!f.cells.empty() && (last_round || f.worst_quality >= kFillQuality)) {
         ++counts.filled;
         new_cells.insert(new_cells.end(), f.cells.begin(), f.cells.end());
