@@ -329,6 +329,47 @@ FillCounts close_cavities(const StarSet& stars, std::vector<TetKey>& cells,
 
 }  // namespace
 
+namespace {
+
+// Cells of quality under kFillQuality with two faces on the boundary whose two other faces lie on
+// the surface too (flat cells on a curved patch or across a crease): taking one out moves the
+// boundary onto those two faces. Not when the edge they share is on the boundary already (the
+// surface would fold there). Returns how many were taken out.
+long peel_boundary_slivers(const StarSet& stars, std::vector<TetKey>& cells) {
+  Incidence faces = incidence_of(cells);
+  std::unordered_map<long long, int> boundary_faces_on_edge;
+  auto edge = [](int a, int b) { return (long long)std::min(a, b) << 32 | unsigned(std::max(a, b)); };
+  for (const auto& [face, apexes] : faces)
+    if (apexes.size() == 1)
+      for (int i = 0; i < 3; ++i) ++boundary_faces_on_edge[edge(face[i], face[(i + 1) % 3])];
+  std::unordered_set<TetKey, IdArrayHash> peeled;
+  for (const TetKey& k : cells) {
+    if (quality_in_own_metrics(stars, k) >= kFillQuality) continue;
+    std::vector<Face> inner;
+    for (const auto& [face, apex] : faces_of(k))
+      if (faces.at(face).size() != 1) inner.push_back(face);
+    if (inner.size() != 2) continue;
+    bool on = true;
+    for (const Face& f : inner) on = on && on_surface(stars, f[0], f[1], f[2]) && faces.at(f).size() == 2;
+    if (!on) continue;
+    int shared[2], n = 0;
+    for (int v : inner[0])
+      if (std::find(inner[1].begin(), inner[1].end(), v) != inner[1].end()) shared[n++] = v;
+    if (n != 2 || boundary_faces_on_edge[edge(shared[0], shared[1])] != 0) continue;
+    // Taken out one at a time: the faces around are updated so that neighbours see the new boundary.
+    peeled.insert(k);
+    for (const auto& [face, apex] : faces_of(k)) {
+      auto& apexes = faces[face];
+      apexes.erase(std::find(apexes.begin(), apexes.end(), apex));
+      for (int i = 0; i < 3; ++i) boundary_faces_on_edge[edge(face[i], face[(i + 1) % 3])] += apexes.size() == 1 ? 1 : -1;
+    }
+  }
+  cells.erase(std::remove_if(cells.begin(), cells.end(), [&](const TetKey& k) { return peeled.count(k) > 0; }), cells.end());
+  return long(peeled.size());
+}
+
+}  // namespace
+
 void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statistics& statistics) {
   FillCounts counts = close_cavities(stars, cells, {});
   // Two triangulations of one piece of surface (a quad split both ways by cells of different
@@ -374,6 +415,7 @@ void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statis
       counts.removed += third.removed;
     }
   }
+  statistics.set("boundary_slivers_peeled", double(peel_boundary_slivers(stars, cells)));
   statistics.set("hole_faces_before_fill", double(counts.holes_before));
   statistics.set("surface_faces_mismatched_before_fill", double(mismatched_before));
   statistics.set("surface_faces_mismatched", double(mismatched.size()));
