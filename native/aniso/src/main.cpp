@@ -113,8 +113,9 @@ int run(const CommandLine& cl) {
   print_progress("validate", 0, 1, "checking the PSC");
   fcm::validate_psc(psc);
   auto field = metric_field(cl);
-  auto site_field = aniso::quantized_metric_field(*field, cl.parameters.metric_step);
   aniso::Domain domain(psc);
+  auto site_field = aniso::quantized_metric_field(*field, cl.parameters.metric_step,
+                                                  0.5 * (domain.box_min() + domain.box_max()));
   aniso::StarSet stars(domain, *site_field);
   print_progress("initialize", 0, 1, "sampling corners and creases in the metric");
   aniso::add_initial_sites(stars, cl.parameters);

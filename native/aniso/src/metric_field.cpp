@@ -130,23 +130,25 @@ std::unique_ptr<MetricField> background_metric_field(const std::string& mesh_pat
 namespace {
 class QuantizedField : public MetricField {
  public:
-  QuantizedField(const MetricField& field, double step) : field_(field), step_(step) {}
+  QuantizedField(const MetricField& field, double step, const Vec3& anchor)
+      : field_(field), step_(step), anchor_log_(symmetric_log(field.at(anchor).matrix())) {}
   Metric at(const Vec3& x) const override {
     Metric m = field_.at(x);
     if (step_ <= 0) return m;
-    Mat3 log_m = symmetric_log(m.matrix());
-    Mat3 rounded = (log_m / step_).array().round().matrix() * step_;
+    Mat3 offset = symmetric_log(m.matrix()) - anchor_log_;
+    Mat3 rounded = anchor_log_ + (offset / step_).array().round().matrix() * step_;
     return Metric(symmetric_exp(0.5 * (rounded + rounded.transpose())));
   }
 
  private:
   const MetricField& field_;
   double step_;
+  Mat3 anchor_log_;
 };
 }  // namespace
 
-std::unique_ptr<MetricField> quantized_metric_field(const MetricField& field, double step) {
-  return std::make_unique<QuantizedField>(field, step);
+std::unique_ptr<MetricField> quantized_metric_field(const MetricField& field, double step, const Vec3& anchor) {
+  return std::make_unique<QuantizedField>(field, step, anchor);
 }
 
 }  // namespace aniso
