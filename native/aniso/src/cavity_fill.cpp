@@ -15,7 +15,6 @@ using Face = std::array<int, 3>;  // sorted site ids
 
 
 constexpr int kGrowthRounds = 3;         // layers of cells a stubborn cavity may take in
-constexpr std::size_t kMetricsTried = 12;  // vertex metrics tried per cavity
 constexpr double kFillQuality = 0.2;    // a worse fill is taken in the last round only
 constexpr double kSurfaceTolerance = 0.05;  // x longest edge: centroid distance to a patch
 
@@ -222,8 +221,9 @@ Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence
     for (const TetKey& k : cells) worst = std::min(worst, quality_in_own_metrics(stars, k));
     if (worst > best.worst_quality) best = {std::move(cells), worst};
   };
-  for (std::size_t i = 0; i < std::min(vertices.size(), kMetricsTried); ++i)
-    consider(closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing));
+  // Every vertex's metric: the first 12 only left the beam of the result-metric loop test open
+  // in 3 of 8 perturbed metrics (2 of 8 with all of them); a cavity has tens of vertices at most.
+  for (int v : vertices) consider(closing_cells(stars, cavity, vertices, stars.site(v).metric, existing));
   // Cones (when the Delaunay cells of the vertices miss a hole face, as in a constant metric
   // where every vertex metric gives the same triangulation).
   for (int v : vertices) consider(cone_cells(stars, cavity, v, existing));
