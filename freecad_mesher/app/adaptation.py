@@ -24,8 +24,9 @@ RESULT_FIELDS = {"von Mises stress": "vonMises", "displacement": "DisplacementLe
 DEFAULT_RESULT_FIELD = "von Mises stress"
 DEFAULT_RELATIVE_ERROR = 0.05  # of the field's peak magnitude
 # The size ratio allowed between nodes one unit of metric length apart: Mmg's default hgrad, and
-# below fcm-aniso's distortion bound (gamma0 = 1.5), which would otherwise refine every unit edge
-# of a graded zone again (measured on the plate with a hole: 10x too many vertices at 2.0).
+# below fcm-aniso's distortion bound (gamma0, 1.5 when this was measured, now 3), which would
+# otherwise refine every unit edge of a graded zone again (measured on the plate with a hole at
+# gamma0 1.5: 10x too many vertices at 2.0).
 DEFAULT_GRADATION = 1.3
 
 

@@ -9,7 +9,14 @@ namespace aniso {
 
 struct Parameters {
   double alpha0 = 0.8;          // rule (1): refine when r_v(tau) >= alpha0 (sf = 1)
-  double gamma0 = 1.5;          // rule (1): refine when the distortion of tau exceeds gamma0
+  double gamma0 = 3.0;          // rule (1): refine when the distortion of tau exceeds gamma0.
+                                // Not the paper's "close to 1": refining for distortion does not
+                                // make the stars of a graded field agree (cube-linear at 1.2:
+                                // 2.6x the sites, 75 % of the stars inconsistent against 84 %),
+                                // it over-refines (issue 4's plate at 1.5: mean edge 0.56, 26 %
+                                // in range; at 3: 0.96, 88 %) and leaves more cavities the merge
+                                // cannot close (result-metric beam: 5 of 14 runs open at 1.5,
+                                // 2 of 16 at 3); cube-linear's cells stay under 1.5 anyway
   double rho0 = 2.0;            // rule (2): radius-edge bound
   double sigma0 = 0.2;          // rule (3): sliverity bound, (Vol / e^3)^(1/3); 0.49 = regular
   double quality0 = 0.4;        // rule (3) too: mean-ratio quality in M_v below this (not in the
