@@ -15,6 +15,7 @@ using Face = std::array<int, 3>;  // sorted site ids
 
 
 constexpr int kGrowthRounds = 3;         // layers of cells a stubborn cavity may take in
+constexpr std::size_t kMetricsTried = 64;  // vertex metrics tried per cavity
 constexpr double kFillQuality = 0.2;    // a worse fill is taken in the last round only
 constexpr double kSurfaceTolerance = 0.05;  // x longest edge: centroid distance to a patch
 
@@ -221,9 +222,12 @@ Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence
     for (const TetKey& k : cells) worst = std::min(worst, quality_in_own_metrics(stars, k));
     if (worst > best.worst_quality) best = {std::move(cells), worst};
   };
-  // Every vertex's metric: the first 12 only left the beam of the result-metric loop test open
-  // in 3 of 8 perturbed metrics (2 of 8 with all of them); a cavity has tens of vertices at most.
-  for (int v : vertices) consider(closing_cells(stars, cavity, vertices, stars.site(v).metric, existing));
+  // Up to kMetricsTried vertex metrics, spread over the cavity's vertices: the first 12 only left
+  // the beam of the result-metric loop test open in 3 of 8 perturbed metrics (2 of 8 with all);
+  // all of them took minutes on the large cavities of issue 4's plate.
+  const std::size_t step = (vertices.size() + kMetricsTried - 1) / kMetricsTried;
+  for (std::size_t i = 0; i < vertices.size(); i += step)
+    consider(closing_cells(stars, cavity, vertices, stars.site(vertices[i]).metric, existing));
   // Cones (when the Delaunay cells of the vertices miss a hole face, as in a constant metric
   // where every vertex metric gives the same triangulation).
   for (int v : vertices) consider(cone_cells(stars, cavity, v, existing));
