@@ -146,6 +146,7 @@ int run(const CommandLine& cl) {
     statistics.set(aniso::insertions_key(aniso::Rule(rule)), double(report.insertions[rule]));
   statistics.set("abandoned_cells", double(report.abandoned));
   statistics.set("pick_valid_fallbacks", double(report.pick_fallbacks));
+  statistics.set("stale_cells_rebuilt", double(report.stale_cells));
   aniso::add_metric_statistics(mesh, *field, statistics);
   fcm::add_quality_statistics(mesh, statistics);
   print_progress("write", 0, 1, "writing " + cl.files[1]);

@@ -14,7 +14,10 @@ std::string insertions_key(Rule rule) {
     case surface_patch: return "insertions_surface_patch";
     case surface_distance: return "insertions_surface_distance";
     case surface_inconsistent: return "insertions_surface_inconsistent";
-    default: return "insertions_rule" + std::to_string(int(rule) - int(cell_size) + 1);
+    case cell_size: return "insertions_rule1";
+    case cell_radius_edge: return "insertions_rule2";
+    case cell_sliver: return "insertions_rule3";
+    default: return "insertions_rule4";
   }
 }
 
@@ -161,8 +164,25 @@ class Refiner {
 
   RefinementReport run(const Progress& progress) {
     RefinementReport report;
-    for (std::size_t v = 0; v < stars_.size(); ++v) push_star(int(v));
     long steps = 0;
+    // Each pass ends by building every star again: Insert can miss a star in conflict with a
+    // site that was moved onto the surface away from the cell or facet that asked for it (the
+    // result-metric beam of the loop test: 12 stale cells; with the cell size rule before the
+    // surface rules a constant-metric cube kept 15 stale, inconsistent stars). The next pass
+    // refines the rebuilt stars; the last rebuild stands (exact stars, maybe not all refined).
+    for (int pass = 0; pass < kRebuildPasses; ++pass) {
+      for (std::size_t v = 0; v < stars_.size(); ++v) push_star(int(v));
+      drain(report, progress, steps);
+      if (report.limit_reached) break;
+      Changes stale = stars_.build_all_stars(nullptr);
+      report.stale_cells += long(stale.cells.size());
+      if (stale.cells.empty() && stale.facets.empty()) break;
+    }
+    report.pick_fallbacks = picker_.fallbacks();
+    return report;
+  }
+
+  void drain(RefinementReport& report, const Progress& progress, long& steps) {
     while (!queue_.empty()) {
       Entry e = queue_.top();
       queue_.pop();
@@ -194,11 +214,10 @@ class Refiner {
         progress("refine", long(stars_.size()), parameters_.max_vertices,
                  insertions_key(rule) + ", queue " + std::to_string(queue_.size()));
     }
-    report.pick_fallbacks = picker_.fallbacks();
-    return report;
   }
 
  private:
+  static constexpr int kRebuildPasses = 3;
   StarSet& stars_;
   const Parameters& parameters_;
   PointPicker picker_;

@@ -15,7 +15,8 @@
 //       (also when the mean-ratio quality Q_v(tau) < quality0, see parameters.h)
 //   (4) inconsistency: tau in S_v but not in the star of another vertex -> Insert(Pick_valid)
 // through one priority queue (rule, then larger radius first) whose entries are checked again
-// when popped.
+// when popped. When the queue is empty every star is built again and the changed ones refined
+// again (a few passes at most): Insert can miss a star in conflict with a moved point.
 #include <functional>
 #include <string>
 
@@ -40,6 +41,7 @@ struct RefinementReport {
   long insertions[rule_count] = {};  // by rule
   long abandoned = 0;        // bad cells / facets no usable refinement point was found for
   long pick_fallbacks = 0;   // Pick_valid returned a point with hits (no valid one in its tries)
+  long stale_cells = 0;      // restricted cells that rebuilding the stars after a pass changed
   bool limit_reached = false;
 };
 

@@ -258,12 +258,13 @@ void StarSet::replace_star(int center, Star star, Changes& changed) {
   old = std::move(star);
 }
 
-void StarSet::build_all_stars(const std::function<void(std::size_t)>& progress) {
+Changes StarSet::build_all_stars(const std::function<void(std::size_t)>& progress) {
   Changes changed;
   for (std::size_t v = 0; v < sites_.size(); ++v) {
     replace_star(int(v), star_from_neighbourhood(int(v), kFirstSearchRadius), changed);
     if (progress && v % 256 == 0) progress(v);
   }
+  return changed;
 }
 
 bool StarSet::has_site_within(const Vec3& p, const Metric& m, double r) const {

@@ -60,9 +60,10 @@ class StarSet {
   const Star& star(int id) const { return stars_[std::size_t(id)]; }
   std::size_t size() const { return sites_.size(); }
 
-  // Adds sites without building stars (initial sampling); then build_all_stars().
+  // Adds sites without building stars (initial sampling); then build_all_stars(), which (called
+  // again) also returns the cells and facets that a star built from scratch holds differently.
   int add_site(const Site& site);
-  void build_all_stars(const std::function<void(std::size_t)>& progress);
+  Changes build_all_stars(const std::function<void(std::size_t)>& progress);
 
   // True when a site lies within M-distance r of p (a grid query: no star is built).
   bool has_site_within(const Vec3& p, const Metric& m, double r) const;
