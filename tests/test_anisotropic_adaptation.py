@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from freecad_mesher.app.adaptation import metric_from_result, recovered_hessians
+from freecad_mesher.app.adaptation import graded, metric_from_result, recovered_hessians
 from freecad_mesher.core.errors import InvalidParameterError
 from freecad_mesher.core.metric import ConstantMetric, sampled_on_grid
 
@@ -40,3 +40,33 @@ def test_bad_adaptation_parameters_are_named(grid):
         metric_from_result(points, tets, points[:, 0], target_error=0.1, h_min=2.0, h_max=1.0)
     with pytest.raises(InvalidParameterError, match="gradation"):
         metric_from_result(points, tets, points[:, 0], target_error=0.1, h_min=0.1, h_max=1.0, gradation=1.0)
+
+
+def _spiked_metrics(points):
+    """Isotropic size 1 everywhere but an anisotropic spike (sizes 0.05 along x, 0.2 along y) at one node."""
+    metrics = np.broadcast_to(np.eye(3), (len(points), 3, 3)).copy()
+    metrics[len(points) // 2] = np.diag([1 / 0.05 ** 2, 1 / 0.2 ** 2, 1.0])
+    return metrics
+
+
+def test_gradation_bounds_the_size_growth_to_every_neighbour(grid):
+    points, tets = grid
+    gradation = 1.3
+    metrics = graded(points, tets, _spiked_metrics(points), gradation)
+    edges = np.unique(np.sort(tets[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
+    for i, j in np.concatenate([edges, edges[:, ::-1]]):
+        v = points[j] - points[i]
+        grown = metrics[i] / (1 + (gradation - 1) * np.sqrt(v @ metrics[i] @ v)) ** 2
+        # metric j asks at least what i's grown metric asks, in every direction
+        assert np.linalg.eigvalsh(metrics[j] - grown).min() > -1e-9 * np.abs(metrics[j]).max()
+
+
+def test_gradation_does_not_depend_on_the_last_bits_of_isotropic_metrics(grid):
+    """An isotropic metric has no preferred eigenvectors: a 1e-12 perturbation (as BLAS threading
+    makes in a CalculiX result) must not move the graded field by more than about as much."""
+    points, tets = grid
+    metrics = _spiked_metrics(points)
+    noise = np.random.default_rng(0).normal(scale=1e-12, size=metrics.shape)
+    perturbed = metrics + 0.5 * (noise + np.swapaxes(noise, 1, 2))
+    difference = graded(points, tets, perturbed, 1.3) - graded(points, tets, metrics, 1.3)
+    assert np.abs(difference).max() < 1e-8

@@ -68,24 +68,50 @@ def metric_from_hessians(hessians, target_error, h_min, h_max):
     return np.einsum("nij,nj,nkj->nik", vectors, sizes, vectors)
 
 
-def graded(points, tets, metrics, gradation):
-    """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d,
-    by intersecting each node's metric with its neighbours' grown ones (a few sweeps)."""
+def intersected(m, n):
+    """The intersection of the metrics m and n (batched): the metric whose unit ball is inscribed in
+    both, by simultaneous reduction (m = P P^T, n = P diag(mu) P^T, result P diag(max(1, mu)) P^T).
+    Unlike comparing sizes in m's eigenbasis, it does not depend on which eigenvectors an
+    isotropic or degenerate m happens to get, so a last-bit change of the input changes the
+    result by as little."""
+    cholesky = np.linalg.cholesky(m)
+    inverse = np.linalg.inv(cholesky)
+    reduced = inverse @ n @ np.swapaxes(inverse, -1, -2)
+    mu, q = np.linalg.eigh(0.5 * (reduced + np.swapaxes(reduced, -1, -2)))
+    basis = cholesky @ q
+    result = np.einsum("nij,nj,nkj->nik", basis, np.maximum(mu, 1.0), basis)
+    return 0.5 * (result + np.swapaxes(result, -1, -2))
+
+
+def graded(points, tets, metrics, gradation, max_sweeps=8):
+    """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d:
+    each node's metric is intersected with its neighbours' metrics grown by that factor, sweeping
+    until no metric changes (or `max_sweeps`)."""
     if not gradation > 1.0:
         raise InvalidParameterError(f"gradation must exceed 1, got {gradation!r}")
     edges = np.unique(np.sort(np.asarray(tets)[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
+    source = np.concatenate([edges[:, 0], edges[:, 1]])
+    target = np.concatenate([edges[:, 1], edges[:, 0]])
+    # Layers of edges with distinct targets, so each layer updates a node once (deterministic order).
+    order = np.lexsort((source, target))
+    source, target = source[order], target[order]
+    first_of_target = np.searchsorted(target, target)
+    rank = np.arange(len(target)) - first_of_target
+    layers = [np.flatnonzero(rank == r) for r in range(rank.max() + 1)] if len(rank) else []
     metrics = metrics.copy()
-    for _ in range(4):
-        for a, b in ((0, 1), (1, 0)):
-            i, j = edges[:, a], edges[:, b]
+    for _ in range(max_sweeps):
+        changed = 0.0
+        for layer in layers:
+            i, j = source[layer], target[layer]
             v = points[j] - points[i]
             length = np.sqrt(np.einsum("ni,nij,nj->n", v, metrics[i], v))
             grown = metrics[i] / (1.0 + (gradation - 1.0) * length)[:, None, None] ** 2
-            # Keep, per principal direction of node j, the larger of its own and the grown size demand.
-            values, vectors = np.linalg.eigh(metrics[j])
-            demand = np.einsum("nji,njk,nki->ni", vectors, grown, vectors)
-            raised = np.maximum(values, demand)
-            metrics[j] = np.einsum("nij,nj,nkj->nik", vectors, raised, vectors)
+            updated = intersected(metrics[j], grown)
+            scale = np.abs(metrics[j]).reshape(len(j), -1).max(axis=1)
+            changed = max(changed, float((np.abs(updated - metrics[j]).reshape(len(j), -1).max(axis=1) / scale).max()))
+            metrics[j] = updated
+        if changed < 1e-9:
+            break
     return metrics
 
 
