@@ -70,3 +70,15 @@ def test_gradation_does_not_depend_on_the_last_bits_of_isotropic_metrics(grid):
     perturbed = metrics + 0.5 * (noise + np.swapaxes(noise, 1, 2))
     difference = graded(points, tets, perturbed, 1.3) - graded(points, tets, metrics, 1.3)
     assert np.abs(difference).max() < 1e-8
+
+
+def test_the_metric_of_a_result_is_the_same_for_values_a_last_bit_apart(grid):
+    """CalculiX's threaded solve changes a result in its last bits from run to run; the remesh
+    must not change with it."""
+    points, tets = grid
+    x, y, z = points.T
+    values = 30.0 * x * x + 5.0 * y * z
+    noisy = values * (1 + np.random.default_rng(1).normal(scale=1e-13, size=values.shape))
+    one = metric_from_result(points, tets, values, target_error=0.1, h_min=0.05, h_max=1.0).tensors
+    other = metric_from_result(points, tets, noisy, target_error=0.1, h_min=0.05, h_max=1.0).tensors
+    assert np.array_equal(one, other)

@@ -27,6 +27,12 @@ DEFAULT_RELATIVE_ERROR = 0.05  # of the field's peak magnitude
 # below fcm-aniso's distortion bound (gamma0 = 1.5), which would otherwise refine every unit edge
 # of a graded zone again (measured on the plate with a hole: 10x too many vertices at 2.0).
 DEFAULT_GRADATION = 1.3
+# CalculiX's multi-threaded solve differs from run to run in the last bits (the plate with a hole:
+# von Mises up to 5e-10 MPa apart), and refinement is chaotic in its input: such a change in a few
+# tensors gave 9,013 instead of 9,863 nodes, or a mesh that fails. The field is rounded in log
+# space to this step, which absorbs that noise (a flip needs an entry within ~1e-12 of a rounding
+# boundary) and changes sizes by at most about 1e-6 relative.
+LOG_METRIC_STEP = 1e-6
 
 
 def recovered_hessians(points, tets, values):
@@ -115,12 +121,21 @@ def graded(points, tets, metrics, gradation, max_sweeps=8):
     return metrics
 
 
+def rounded_in_log(metrics, step=LOG_METRIC_STEP):
+    """exp(round(log M / step) step): SPD like M, and the same for inputs a last bit apart."""
+    values, vectors = np.linalg.eigh(metrics)
+    log_metrics = np.round(np.einsum("nij,nj,nkj->nik", vectors, np.log(values), vectors) / step) * step
+    values, vectors = np.linalg.eigh(log_metrics)
+    result = np.einsum("nij,nj,nkj->nik", vectors, np.exp(values), vectors)
+    return 0.5 * (result + np.swapaxes(result, 1, 2))
+
+
 def metric_from_result(points, tets, values, target_error, h_min, h_max, gradation=DEFAULT_GRADATION):
     """The adapted metric field (a BackgroundMetric on the analysis mesh) for the nodal field."""
     points = np.asarray(points, dtype=float)
     tets = np.asarray(tets, dtype=np.int64)[:, :4]
     metrics = metric_from_hessians(recovered_hessians(points, tets, values), target_error, h_min, h_max)
-    return BackgroundMetric(points, tets, graded(points, tets, metrics, gradation))
+    return BackgroundMetric(points, tets, rounded_in_log(graded(points, tets, metrics, gradation)))
 
 
 @dataclass
