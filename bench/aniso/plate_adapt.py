@@ -3,13 +3,16 @@ computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anis
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
     /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 4]
-        [--error 0.05] [--cycles 2] [--out bench/aniso/results] [--reference-from FILE.json]
+        [--error 0.1,0.05] [--cycles 1] [--out bench/aniso/results] [--reference-from FILE.json]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
 The face x = 0 is held in x only and two of its corners in y and z (no rigid motion, no clamping
 singularity); the face x = 100 is pulled by 100 MPa. The peak is the largest nodal von Mises
 stress within 1 mm of the hole (the concentration); its error is against the isotropic mesh at
-`--reference`, the finest. For each mesh: nodes, tets, peak, error, meshing and solving time.
+`--reference`, the finest. For each mesh: nodes, tets, peak, error, meshing and solving time, and
+for each adapted mesh the isotropic mesh it is measured against: the one with the fewest nodes
+whose error is no larger (the nodal peak does not converge monotonically, so no interpolation
+between isotropic sizes), with the node ratio. An adaptation that fails is a row with its error.
 """
 import argparse
 import json
@@ -106,13 +109,23 @@ def isotropic_run(size):
 
 
 def adapted_runs(size, relative_error, cycles):
+    """The anisotropic rows of one adaptation (the isotropic start is an --iso row already)."""
     doc, analysis, plate = plate_document()
-    steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
-                            working_dir=f"/tmp/plate_adapt_{size:g}")
-    entries = [row("isotropic start" if i == 0 else f"anisotropic cycle {i}", size, step.mesh, step.result,
-                   step.mesh_seconds, step.solve_seconds) for i, step in enumerate(steps)]
+    try:
+        steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
+                                working_dir=f"/tmp/plate_adapt_{size:g}_{relative_error:g}")
+        entries = [row(f"anisotropic, error {relative_error:g}, cycle {i}", size, step.mesh, step.result,
+                       step.mesh_seconds, step.solve_seconds) for i, step in enumerate(steps) if i > 0]
+    except Exception as error:  # noqa: BLE001  (a failed adaptation is a result of this benchmark)
+        entries = [{"mesh": f"anisotropic, error {relative_error:g}", "size": size, "failed": str(error)}]
     FreeCAD.closeDocument(doc.Name)
     return entries
+
+
+def isotropic_match(entry, isotropic_rows):
+    """The isotropic row with the fewest nodes whose |error| is at most this row's, or None."""
+    as_good = [iso for iso in isotropic_rows if abs(iso["error_pct"]) <= abs(entry["error_pct"])]
+    return min(as_good, key=lambda iso: iso["nodes"], default=None)
 
 
 def main():
@@ -121,8 +134,8 @@ def main():
     parser.add_argument("--reference", type=float, default=1.5, help="finest isotropic max size (mm)")
     parser.add_argument("--reference-from", help="a plate_adapt.json whose reference to reuse (skips its run)")
     parser.add_argument("--adapt", type=float, default=4.0, help="max size of the adaptation (mm); 0: none")
-    parser.add_argument("--error", type=float, default=0.05, help="relative interpolation error")
-    parser.add_argument("--cycles", type=int, default=2)
+    parser.add_argument("--error", default="0.1,0.05", help="relative interpolation errors, one adaptation each")
+    parser.add_argument("--cycles", type=int, default=1)
     parser.add_argument("--out", default=str(HERE / "results"))
     arguments = parser.parse_args()
 
@@ -131,23 +144,46 @@ def main():
         reference = json.loads(Path(arguments.reference_from).read_text())["reference"]
     else:
         reference = isotropic_run(arguments.reference)
-    if arguments.adapt > 0:
-        rows += adapted_runs(arguments.adapt, arguments.error, arguments.cycles)
     for entry in rows + [reference]:
-        entry["error_pct"] = 100.0 * (entry["peak_mpa"] - reference["peak_mpa"]) / reference["peak_mpa"]
-    lines = ["| mesh | max size | nodes | tets | peak von Mises at the hole (MPa) | error vs reference | "
-             "mesh s | solve s |", "|---|---|---|---|---|---|---|---|"]
-    for entry in rows + [dict(reference, mesh="isotropic reference")]:
-        lines.append(f"| {entry['mesh']} | {entry['size']:g} | {entry['nodes']} | {entry['tets']} | "
-                     f"{entry['peak_mpa']:.2f} | {entry['error_pct']:+.2f} % | {entry['mesh_s']} | "
-                     f"{entry['solve_s']} |")
-    table = "\n".join(lines)
+        entry["error_pct"] = _error_pct(entry, reference)
+    isotropic_rows = rows + [reference]
+    if arguments.adapt > 0:
+        for relative_error in (float(e) for e in arguments.error.split(",") if e):
+            for entry in adapted_runs(arguments.adapt, relative_error, arguments.cycles):
+                if "failed" not in entry:
+                    entry["error_pct"] = _error_pct(entry, reference)
+                    match = isotropic_match(entry, isotropic_rows)
+                    entry["isotropic_match"] = match and {"size": match["size"], "nodes": match["nodes"]}
+                rows.append(entry)
+    table = _table(rows, reference)
     print(table)
     out = Path(arguments.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "plate_adapt.json").write_text(json.dumps({"rows": rows, "reference": reference}, indent=1))
     (out / "plate_adapt.md").write_text(
         f"`/usr/bin/python3 bench/aniso/plate_adapt.py {' '.join(sys.argv[1:])}`\n\n{table}\n")
+
+
+def _error_pct(entry, reference):
+    return 100.0 * (entry["peak_mpa"] - reference["peak_mpa"]) / reference["peak_mpa"]
+
+
+def _table(rows, reference):
+    lines = ["| mesh | max size | nodes | tets | peak von Mises at the hole (MPa) | error vs reference | "
+             "mesh s | solve s | inconsistent stars | isotropic mesh as accurate (nodes) | nodes / its |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for entry in rows + [dict(reference, mesh="isotropic reference")]:
+        if "failed" in entry:
+            lines.append(f"| {entry['mesh']} | {entry['size']:g} | failed: {entry['failed']} |||||||||")
+            continue
+        match = entry.get("isotropic_match")
+        compared = (f"max size {match['size']:g} ({match['nodes']}) | {entry['nodes'] / match['nodes']:.2f}"
+                    if match else (" | " if "isotropic_match" not in entry else "none as accurate | "))
+        stars = entry.get("inconsistent_stars")
+        lines.append(f"| {entry['mesh']} | {entry['size']:g} | {entry['nodes']} | {entry['tets']} | "
+                     f"{entry['peak_mpa']:.2f} | {entry['error_pct']:+.2f} % | {entry['mesh_s']} | "
+                     f"{entry['solve_s']} | {'' if stars is None else stars} | {compared} |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
