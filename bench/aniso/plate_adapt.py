@@ -146,7 +146,7 @@ def main():
         reference = isotropic_run(arguments.reference)
     for entry in rows + [reference]:
         entry["error_pct"] = _error_pct(entry, reference)
-    isotropic_rows = rows + [reference]
+    isotropic_rows = list(rows)  # not the reference: its error is 0 by definition
     if arguments.adapt > 0:
         for relative_error in (float(e) for e in arguments.error.split(",") if e):
             for entry in adapted_runs(arguments.adapt, relative_error, arguments.cycles):
