@@ -2,6 +2,8 @@
 // The one place where CGAL and OpenMesh types are named. Everything under include/ stays free of them.
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include <CGAL/AABB_segment_primitive.h>
@@ -74,6 +76,9 @@ struct CellInfo {
   bool has_far_vertex = false;
   Point orthocenter;       // weighted circumcenter, the dual power vertex
   std::array<FacetInfo, 4> facets;
+  // (smallest, largest) dihedral angle in degrees once dihedral_range(CellHandle) has computed it
+  // (NaN before): the optimisers ask for it several times per cell and pass (tet_quality.h).
+  std::pair<double, double> dihedrals{std::numeric_limits<double>::quiet_NaN(), 0.0};
 };
 
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<

@@ -6,8 +6,10 @@
 
 namespace fcm {
 namespace {
-// Beyond this many cells per query the tree is faster (long dual edges of the far cells).
-constexpr std::size_t kMaxQueryCells = 64;
+// Beyond this many cell-long pieces per query the tree is faster (long dual edges of the far
+// cells). With a limit of 64 cells per query box instead, the large torus (max size 1.157) spent
+// 12 % of its run in the tree's segment queries.
+constexpr double kMaxQueryPieces = 64;
 constexpr double kMaxGridCells = double(1 << 21);
 // How much cell_box grows a cell, as a fraction of the cell size.
 constexpr double kCellMargin = 1e-3;
@@ -100,23 +102,58 @@ std::size_t SurfaceGrid::cell_index(int i, int j, int k) const {
 
 bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const {
   candidates.clear();
-  const CGAL::Bbox_3 b = s.bbox();
-  int first[3], last[3];
-  std::size_t cells = 1;
+  // Only the part of s inside the grid (grown by a cell) can meet a triangle.
+  const Point source = s.source();
+  const Vector direction = s.to_vector();
+  double t0 = 0, t1 = 1;
   for (int axis = 0; axis < 3; ++axis) {
-    cell_range(b.min(axis), b.max(axis), axis, first[axis], last[axis]);
-    cells *= std::size_t(last[axis] - first[axis] + 1);
+    const double lo = origin_[axis] - cell_size_, hi = origin_[axis] + (counts_[axis] + 1) * cell_size_;
+    const double p = source[axis], d = direction[axis];
+    if (d == 0) {
+      if (p < lo || p > hi) return true;
+      continue;
+    }
+    double a = (lo - p) / d, b = (hi - p) / d;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
   }
-  if (cells > kMaxQueryCells) return false;
-  for (int k = first[2]; k <= last[2]; ++k)
-    for (int j = first[1]; j <= last[1]; ++j)
-      for (int i = first[0]; i <= last[0]; ++i) {
-        const std::size_t c = cell_index(i, j, k);
-        if (cell_start_[c] == cell_start_[c + 1]) continue;
-        // A segment across several cells misses most of its box's other cells.
-        if (cells > 1 && !CGAL::do_intersect(s, cell_box(i, j, k))) continue;
-        candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c], triangle_ids_.begin() + cell_start_[c + 1]);
-      }
+  if (t0 > t1) return true;
+  // Walked in pieces of at most a cell: a long dual edge along the surface crosses a thin layer
+  // of cells, its box a much larger block of them.
+  const double length = (t1 - t0) * std::sqrt(direction.squared_length());
+  const double piece_count = std::max(1.0, std::ceil(length / cell_size_));
+  if (piece_count > kMaxQueryPieces) return false;
+  const int pieces = static_cast<int>(piece_count);
+  // The piece boxes are grown by far more than their rounding; the exact test against s decides.
+  const double margin = kCellMargin * cell_size_;
+  thread_local std::vector<std::size_t> previous, current;
+  previous.clear();
+  for (int piece = 0; piece < pieces; ++piece) {
+    const Point a = source + (t0 + (t1 - t0) * piece / pieces) * direction;
+    const Point b = source + (t0 + (t1 - t0) * (piece + 1) / pieces) * direction;
+    int first[3], last[3];
+    std::size_t cells = 1;
+    for (int axis = 0; axis < 3; ++axis) {
+      cell_range(std::min(a[axis], b[axis]) - margin, std::max(a[axis], b[axis]) + margin, axis, first[axis], last[axis]);
+      cells *= std::size_t(last[axis] - first[axis] + 1);
+    }
+    const bool single = pieces == 1 && cells == 1;
+    current.clear();
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int i = first[0]; i <= last[0]; ++i) {
+          const std::size_t c = cell_index(i, j, k);
+          if (cell_start_[c] == cell_start_[c + 1]) continue;
+          current.push_back(c);
+          if (std::find(previous.begin(), previous.end(), c) != previous.end()) continue;  // seen by the last piece
+          // A segment across several cells misses most of its box's other cells.
+          if (!single && !CGAL::do_intersect(s, cell_box(i, j, k))) continue;
+          candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c],
+                            triangle_ids_.begin() + cell_start_[c + 1]);
+        }
+    std::swap(previous, current);
+  }
   return true;
 }
 

@@ -21,7 +21,7 @@ class SurfaceGrid {
 
   // Indices of the triangles that may meet `s`, a triangle once per cell it shares with `s` (the
   // caller filters first and removes repeats from the few left); false, leaving `candidates`
-  // empty, when `s` spans too many cells for the grid to pay off.
+  // empty, when the part of `s` inside the grid is too many cells long for the grid to pay off.
   bool candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const;
 
  private:

@@ -27,8 +27,12 @@ inline std::pair<double, double> dihedral_range(const Point& a, const Point& b, 
   return {std::acos(largest_cosine) * 180 / M_PI, std::acos(smallest_cosine) * 180 / M_PI};
 }
 
+// Cached in the cell: every change of a vertex position rebuilds the cell infos of its star.
 inline std::pair<double, double> dihedral_range(CellHandle c) {
-  return dihedral_range(position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)), position(c->vertex(3)));
+  std::pair<double, double>& cached = c->info().dihedrals;
+  if (std::isnan(cached.first))
+    cached = dihedral_range(position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)), position(c->vertex(3)));
+  return cached;
 }
 
 // A cell that is part of the output mesh.
