@@ -22,9 +22,9 @@ def repaired_interior(points, tets, movable, native_points, seed=0, angles=None)
     movable: boolean mask of the vertices that may move (interior ones). angles: the dihedral
     angles of `points` if the caller has them. Returns the new points, the number of vertices
     moved and the dihedral angles of the new points (for the quality report)."""
-    target = float(dihedral_angles(native_points, tets).min())
     if angles is None:
         angles = dihedral_angles(points, tets)
+    target = _smallest_native_angle(points, tets, native_points, angles)
     bad = np.flatnonzero(angles.min(axis=1) < target)
     if len(bad) == 0:  # the usual case: nothing to repair, nothing more to compute
         return points, 0, angles
@@ -43,6 +43,17 @@ def repaired_interior(points, tets, movable, native_points, seed=0, angles=None)
         if len(bad) == 0:
             break
     return points, len(moved), angles
+
+
+def _smallest_native_angle(points, tets, native_points, angles):
+    """The smallest dihedral angle over `native_points`: a tet none of whose vertices snapping
+    moved has the same angles in `angles`, so only the others are measured again."""
+    snapped = np.any(points != native_points, axis=1)
+    touched = snapped[tets].any(axis=1)
+    smallest = [angles[~touched].min()] if not touched.all() else []
+    if touched.any():
+        smallest.append(dihedral_angles(native_points, tets[touched]).min())
+    return float(min(smallest))
 
 
 def _improve_vertex(points, vertex, star, rng):
