@@ -13,6 +13,8 @@ constexpr double kMaxQueryPieces = 64;
 constexpr double kMaxGridCells = double(1 << 21);
 // How much cell_box grows a cell, as a fraction of the cell size.
 constexpr double kCellMargin = 1e-3;
+// What may_meet_cell adds to that, far above the rounding of its slab test.
+constexpr double kSlabSlack = 1e-6;
 // Cells are halved while a query next to the surface would get more candidates than this (a
 // tessellation much finer than the mesh size somewhere, as the 0.1 mm slot of the step capacitor
 // at max size 1.8: 26 % of its run went to filtering candidates).
@@ -100,32 +102,60 @@ std::size_t SurfaceGrid::cell_index(int i, int j, int k) const {
   return (std::size_t(k) * counts_[1] + j) * counts_[0] + i;
 }
 
+namespace {
+// The parameters [t_first, t_last] of [0, 1] where source + t direction is in the box [lo, hi]
+// (slab test in double precision); false when the segment misses the box.
+bool clip_segment(const Point& source, const Vector& direction, const double lo[3], const double hi[3],
+                  double& t_first, double& t_last) {
+  t_first = 0, t_last = 1;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double p = source[axis], d = direction[axis];
+    if (d == 0) {
+      if (p < lo[axis] || p > hi[axis]) return false;
+      continue;
+    }
+    double a = (lo[axis] - p) / d, b = (hi[axis] - p) / d;
+    if (a > b) std::swap(a, b);
+    t_first = std::max(t_first, a);
+    t_last = std::min(t_last, b);
+    if (t_first > t_last) return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool SurfaceGrid::may_meet_cell(const Point& source, const Vector& direction, int i, int j, int k) const {
+  // cell_box grown by kSlabSlack more: rounding cannot make the slab test miss a cell the segment
+  // meets (it may keep one it misses by less than the slack), and it needs no interval
+  // arithmetic, whose rounding-mode switches made CGAL's exact test the grid's hottest line.
+  const int index[3] = {i, j, k};
+  const double grow = (kCellMargin + kSlabSlack) * cell_size_;
+  double lo[3], hi[3], t_first, t_last;
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] = origin_[axis] + index[axis] * cell_size_ - grow;
+    hi[axis] = lo[axis] + cell_size_ + 2 * grow;
+  }
+  return clip_segment(source, direction, lo, hi, t_first, t_last);
+}
+
 bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candidates) const {
   candidates.clear();
   // Only the part of s inside the grid (grown by a cell) can meet a triangle.
   const Point source = s.source();
   const Vector direction = s.to_vector();
-  double t0 = 0, t1 = 1;
+  double lo[3], hi[3], t0, t1;
   for (int axis = 0; axis < 3; ++axis) {
-    const double lo = origin_[axis] - cell_size_, hi = origin_[axis] + (counts_[axis] + 1) * cell_size_;
-    const double p = source[axis], d = direction[axis];
-    if (d == 0) {
-      if (p < lo || p > hi) return true;
-      continue;
-    }
-    double a = (lo - p) / d, b = (hi - p) / d;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
+    lo[axis] = origin_[axis] - cell_size_;
+    hi[axis] = origin_[axis] + (counts_[axis] + 1) * cell_size_;
   }
-  if (t0 > t1) return true;
+  if (!clip_segment(source, direction, lo, hi, t0, t1)) return true;
   // Walked in pieces of at most a cell: a long dual edge along the surface crosses a thin layer
   // of cells, its box a much larger block of them.
   const double length = (t1 - t0) * std::sqrt(direction.squared_length());
   const double piece_count = std::max(1.0, std::ceil(length / cell_size_));
   if (piece_count > kMaxQueryPieces) return false;
   const int pieces = static_cast<int>(piece_count);
-  // The piece boxes are grown by far more than their rounding; the exact test against s decides.
+  // The piece boxes are grown by far more than their rounding; may_meet_cell decides.
   const double margin = kCellMargin * cell_size_;
   thread_local std::vector<std::size_t> previous, current;
   previous.clear();
@@ -148,7 +178,7 @@ bool SurfaceGrid::candidates(const Segment& s, std::vector<std::uint32_t>& candi
           current.push_back(c);
           if (std::find(previous.begin(), previous.end(), c) != previous.end()) continue;  // seen by the last piece
           // A segment across several cells misses most of its box's other cells.
-          if (!single && !CGAL::do_intersect(s, cell_box(i, j, k))) continue;
+          if (!single && !may_meet_cell(source, direction, i, j, k)) continue;
           candidates.insert(candidates.end(), triangle_ids_.begin() + cell_start_[c],
                             triangle_ids_.begin() + cell_start_[c + 1]);
         }

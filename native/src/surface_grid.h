@@ -32,6 +32,9 @@ class SurfaceGrid {
   // Index range [first, last] of the cells along one axis that `lo`..`hi` can touch.
   void cell_range(double lo, double hi, int axis, int& first, int& last) const;
   std::size_t cell_index(int i, int j, int k) const;
+  // Whether the segment source + [0, 1] direction may meet cell (i, j, k) grown as in cell_box:
+  // never false when it does.
+  bool may_meet_cell(const Point& source, const Vector& direction, int i, int j, int k) const;
   // The cell grown by a small margin: a triangle is listed in every cell whose grown box it
   // meets, which covers the rounding of the cell bounds and of the cell indices many times over.
   CGAL::Bbox_3 cell_box(int i, int j, int k) const;
