@@ -1,7 +1,7 @@
 """app/snap_repair.py on a real part: snapping the boundary of the torus (R 20, r 5, max_size 3.2)
-onto the CAD pushes a few tets under the native mesher's worst angle (20.067 -> 20.038 at the
-mesher of cb862a4; the first assert checks that this still happens); the repair moves interior
-vertices only and gives that angle back."""
+onto the CAD pushes a few tets under the native mesher's worst angle (20.023 -> 19.981 at
+d3cd702; the first assert checks that this still happens, since a mesher change moves it); the
+repair moves interior vertices only and gives that angle back."""
 import numpy as np
 import Part
 
