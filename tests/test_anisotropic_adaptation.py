@@ -42,17 +42,20 @@ def test_bad_adaptation_parameters_are_named(grid):
         metric_from_result(points, tets, points[:, 0], target_error=0.1, h_min=0.1, h_max=1.0, gradation=1.0)
 
 
-def _spiked_metrics(points):
-    """Isotropic size 1 everywhere but an anisotropic spike (sizes 0.05 along x, 0.2 along y) at one node."""
+def _spiked_metrics(points, size=0.05):
+    """Isotropic size 1 everywhere but an anisotropic spike (`size` along x, 4 `size` along y) at one node."""
     metrics = np.broadcast_to(np.eye(3), (len(points), 3, 3)).copy()
-    metrics[len(points) // 2] = np.diag([1 / 0.05 ** 2, 1 / 0.2 ** 2, 1.0])
+    metrics[len(points) // 2] = np.diag([1 / size ** 2, 1 / (4 * size) ** 2, 1.0])
     return metrics
 
 
-def test_gradation_bounds_the_size_growth_to_every_neighbour(grid):
-    points, tets = grid
+def test_gradation_bounds_the_size_growth_to_every_neighbour():
+    """A sharp spike in a finer grid: the sweeps must go on until the bound holds (14 here; 8 were
+    not enough)."""
+    background = sampled_on_grid(ConstantMetric(np.eye(3)), (0, 0, 0), (1, 1, 1), (9, 9, 9))
+    points, tets = background.points, background.tetrahedra
     gradation = 1.3
-    metrics = graded(points, tets, _spiked_metrics(points), gradation)
+    metrics = graded(points, tets, _spiked_metrics(points, size=0.003), gradation)
     edges = np.unique(np.sort(tets[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
     for i, j in np.concatenate([edges, edges[:, ::-1]]):
         v = points[j] - points[i]

@@ -33,6 +33,11 @@ DEFAULT_GRADATION = 1.3
 # space to this step, which absorbs that noise (a flip needs an entry within ~1e-12 of a rounding
 # boundary) and changes sizes by at most about 1e-6 relative.
 LOG_METRIC_STEP = 1e-6
+# A sweep carries a size demand at least one edge further, so settling takes about as many sweeps
+# as the graded zone is edges wide: a spike of size 0.003 in a grid of 9 x 9 x 9 cells took 14
+# sweeps (at 8, 193 of its edges still broke the bound); the plate with a hole at max_size 4
+# settles within 8. Settled sweeps stop early; the cap only ends a field that never settles.
+GRADATION_SWEEPS = 64
 
 
 def recovered_hessians(points, tets, values):
@@ -89,10 +94,10 @@ def intersected(m, n):
     return 0.5 * (result + np.swapaxes(result, -1, -2))
 
 
-def graded(points, tets, metrics, gradation, max_sweeps=8):
+def graded(points, tets, metrics, gradation, max_sweeps=GRADATION_SWEEPS):
     """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d:
     each node's metric is intersected with its neighbours' metrics grown by that factor, sweeping
-    until no metric changes (or `max_sweeps`)."""
+    until no metric changes (or `max_sweeps`, after which the bound may not hold everywhere)."""
     if not gradation > 1.0:
         raise InvalidParameterError(f"gradation must exceed 1, got {gradation!r}")
     edges = np.unique(np.sort(np.asarray(tets)[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
