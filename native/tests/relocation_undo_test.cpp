@@ -3,9 +3,13 @@
 // insertion keeps them (remove_for_insert). Both must leave exactly the state of the plain route,
 // remove + insert at the target then remove + insert back at the origin: same cells, same
 // relative cell ids, same caches, same vertex ids, cells and locks. Checked on two copies of one
-// refined mesh, for many interior and patch vertices moved towards a neighbour.
+// refined mesh, for many interior and patch vertices moved towards a neighbour. Then, with every
+// cell's cached dihedral range filled (tet_quality.h), moves in place (the cells stay, the vertex
+// moves) must leave no cell whose cached range differs from its angles (an undone move puts the
+// vertex back, so it could not show a stale range).
 // Usage: fcm_relocation_undo_test INPUT.mesh MAX_SIZE
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -21,6 +25,7 @@
 #include "psc.h"
 #include "refinement.h"
 #include "restricted_delaunay.h"
+#include "tet_quality.h"
 #include "vertex_relocation.h"
 
 namespace {
@@ -117,6 +122,47 @@ void relocate_plainly(fcm::RestrictedDelaunay& rd, fcm::VertexHandle v, const fc
   rd.insert(fcm::WeightedPoint(origin, 0), info, fresh);
 }
 
+fcm::VertexHandle nearest_neighbour(const fcm::RegularTriangulation& tr, fcm::VertexHandle v) {
+  std::vector<fcm::VertexHandle> neighbours;
+  tr.finite_adjacent_vertices(v, std::back_inserter(neighbours));
+  fcm::VertexHandle nearest = neighbours.front();
+  for (fcm::VertexHandle u : neighbours)
+    if (CGAL::squared_distance(fcm::position(u), fcm::position(v)) < CGAL::squared_distance(fcm::position(nearest), fcm::position(v)))
+      nearest = u;
+  return nearest;
+}
+
+void fill_dihedral_caches(const fcm::RegularTriangulation& tr) {
+  for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) fcm::dihedral_range(c);
+}
+
+// Cells whose cached dihedral range is not the one of their vertices' positions now.
+long stale_dihedral_caches(const fcm::RegularTriangulation& tr) {
+  long stale = 0;
+  for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) {
+    const std::pair<double, double> cached = c->info().dihedrals;
+    if (std::isnan(cached.first)) continue;
+    stale += cached != fcm::dihedral_range(fcm::position(c->vertex(0)), fcm::position(c->vertex(1)),
+                                           fcm::position(c->vertex(2)), fcm::position(c->vertex(3)));
+  }
+  return stale;
+}
+
+// Moves in place every third movable vertex from the second on (those the relocations above left
+// alone, so they still have their ids) a twentieth of the way to its nearest neighbour.
+int move_in_place(fcm::RestrictedDelaunay& rd, const std::vector<std::uint64_t>& ids) {
+  int moved = 0;
+  std::vector<fcm::CellHandle> fresh;
+  for (std::size_t k = 1; k < ids.size(); k += 3) {
+    fcm::VertexHandle v = vertex_with_id(rd.triangulation(), ids[k]);
+    if (v == fcm::VertexHandle()) continue;
+    const fcm::VertexHandle nearest = nearest_neighbour(rd.triangulation(), v);
+    fresh.clear();
+    moved += rd.move_in_place(v, fcm::position(v) + 0.05 * (fcm::position(nearest) - fcm::position(v)), fresh);
+  }
+  return moved;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,12 +186,7 @@ int main(int argc, char** argv) {
     fcm::VertexHandle a = vertex_with_id(undone->rd.triangulation(), ids[k]);
     fcm::VertexHandle b = vertex_with_id(plain->rd.triangulation(), ids[k]);
     // 60 % of the way to the nearest neighbour: far enough to need flips.
-    std::vector<fcm::VertexHandle> neighbours;
-    plain->rd.triangulation().finite_adjacent_vertices(b, std::back_inserter(neighbours));
-    fcm::VertexHandle nearest = neighbours.front();
-    for (fcm::VertexHandle u : neighbours)
-      if (CGAL::squared_distance(fcm::position(u), fcm::position(b)) < CGAL::squared_distance(fcm::position(nearest), fcm::position(b)))
-        nearest = u;
+    const fcm::VertexHandle nearest = nearest_neighbour(plain->rd.triangulation(), b);
     const fcm::Point target = fcm::position(b) + 0.6 * (fcm::position(nearest) - fcm::position(b));
     relocate_and_restore(undone->rd, a, target, restored);
     relocate_plainly(plain->rd, b, target);
@@ -153,5 +194,11 @@ int main(int argc, char** argv) {
   bool same = state(undone->rd.triangulation()) == state(plain->rd.triangulation());
   std::printf("%s: %d moves undone (%d by restoring the recorded cells); state %s the one of remove + insert\n",
               same && restored > moves / 2 ? "ok" : "FAILED", moves, restored, same ? "equal to" : "DIFFERENT from");
-  return same && restored > moves / 2 ? 0 : 1;
+  fill_dihedral_caches(plain->rd.triangulation());
+  const int in_place = move_in_place(plain->rd, ids);
+  const long stale = stale_dihedral_caches(plain->rd.triangulation());
+  const bool fresh_caches = stale == 0 && in_place > 0;
+  std::printf("%s: %d vertices moved in place, %ld cells with a stale dihedral range\n", fresh_caches ? "ok" : "FAILED",
+              in_place, stale);
+  return same && restored > moves / 2 && fresh_caches ? 0 : 1;
 }
