@@ -27,7 +27,8 @@ inline std::pair<double, double> dihedral_range(const Point& a, const Point& b, 
   return {std::acos(largest_cosine) * 180 / M_PI, std::acos(smallest_cosine) * 180 / M_PI};
 }
 
-// Cached in the cell: every change of a vertex position rebuilds the cell infos of its star.
+// Cached in the cell: every change of a vertex position rebuilds the cell infos of its star
+// (RestrictedDelaunay::label_cells resets them; relocation_undo_test checks moves in place).
 inline std::pair<double, double> dihedral_range(CellHandle c) {
   std::pair<double, double>& cached = c->info().dihedrals;
   if (std::isnan(cached.first))
