@@ -109,7 +109,8 @@ def isotropic_run(size):
 
 
 def adapted_runs(size, relative_error, cycles):
-    """The anisotropic rows of one adaptation (the isotropic start is an --iso row already)."""
+    """The anisotropic rows of one adaptation. Its isotropic start is the mesh at `size`, which is
+    the --iso row of that size when --iso lists it (the defaults do: 4)."""
     doc, analysis, plate = plate_document()
     try:
         steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
