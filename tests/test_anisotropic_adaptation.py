@@ -4,7 +4,7 @@ import pytest
 
 from freecad_mesher.app.adaptation import graded, metric_from_result, recovered_hessians
 from freecad_mesher.core.errors import InvalidParameterError
-from freecad_mesher.core.metric import ConstantMetric, sampled_on_grid
+from freecad_mesher.core.metric import ConstantMetric, sampled_on_grid, unique_edges
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +56,7 @@ def test_gradation_bounds_the_size_growth_to_every_neighbour():
     points, tets = background.points, background.tetrahedra
     gradation = 1.3
     metrics = graded(points, tets, _spiked_metrics(points, size=0.003), gradation)
-    edges = np.unique(np.sort(tets[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
+    edges = unique_edges(tets)
     for i, j in np.concatenate([edges, edges[:, ::-1]]):
         v = points[j] - points[i]
         grown = metrics[i] / (1 + (gradation - 1) * np.sqrt(v @ metrics[i] @ v)) ** 2

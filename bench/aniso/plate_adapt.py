@@ -169,6 +169,16 @@ def _error_pct(entry, reference):
     return 100.0 * (entry["peak_mpa"] - reference["peak_mpa"]) / reference["peak_mpa"]
 
 
+def _compared_cells(entry):
+    """The last two cells: the isotropic mesh as accurate and the node ratio (adapted rows only)."""
+    if "isotropic_match" not in entry:
+        return " | "
+    match = entry["isotropic_match"]
+    if match is None:
+        return "none as accurate | "
+    return f"max size {match['size']:g} ({match['nodes']}) | {entry['nodes'] / match['nodes']:.2f}"
+
+
 def _table(rows, reference):
     lines = ["| mesh | max size | nodes | tets | peak von Mises at the hole (MPa) | error vs reference | "
              "mesh s | solve s | inconsistent stars | isotropic mesh as accurate (nodes) | nodes / its |",
@@ -177,9 +187,7 @@ def _table(rows, reference):
         if "failed" in entry:
             lines.append(f"| {entry['mesh']} | {entry['size']:g} | failed: {entry['failed']} |||||||||")
             continue
-        match = entry.get("isotropic_match")
-        compared = (f"max size {match['size']:g} ({match['nodes']}) | {entry['nodes'] / match['nodes']:.2f}"
-                    if match else (" | " if "isotropic_match" not in entry else "none as accurate | "))
+        compared = _compared_cells(entry)
         stars = entry.get("inconsistent_stars")
         lines.append(f"| {entry['mesh']} | {entry['size']:g} | {entry['nodes']} | {entry['tets']} | "
                      f"{entry['peak_mpa']:.2f} | {entry['error_pct']:+.2f} % | {entry['mesh_s']} | "

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import InvalidParameterError
-from ..core.metric import BackgroundMetric, MAX_ANISOTROPY_RATIO
+from ..core.metric import BackgroundMetric, MAX_ANISOTROPY_RATIO, unique_edges
 
 _C_3D = 9.0 / 32.0
 
@@ -76,7 +76,16 @@ def metric_from_hessians(hessians, target_error, h_min, h_max):
         raise InvalidParameterError(f"h_max / h_min = {h_max / h_min:g} exceeds {MAX_ANISOTROPY_RATIO:g}")
     eigenvalues, vectors = np.linalg.eigh(hessians)
     sizes = np.clip(_C_3D / target_error * np.abs(eigenvalues), 1.0 / h_max ** 2, 1.0 / h_min ** 2)
-    return np.einsum("nij,nj,nkj->nik", vectors, sizes, vectors)
+    return _with_spectrum(vectors, sizes)
+
+
+def _with_spectrum(vectors, values):
+    """V diag(values) V^T, batched."""
+    return np.einsum("nij,nj,nkj->nik", vectors, values, vectors)
+
+
+def _symmetric(m):
+    return 0.5 * (m + np.swapaxes(m, -1, -2))
 
 
 def intersected(m, n):
@@ -87,11 +96,8 @@ def intersected(m, n):
     result by as little."""
     cholesky = np.linalg.cholesky(m)
     inverse = np.linalg.inv(cholesky)
-    reduced = inverse @ n @ np.swapaxes(inverse, -1, -2)
-    mu, q = np.linalg.eigh(0.5 * (reduced + np.swapaxes(reduced, -1, -2)))
-    basis = cholesky @ q
-    result = np.einsum("nij,nj,nkj->nik", basis, np.maximum(mu, 1.0), basis)
-    return 0.5 * (result + np.swapaxes(result, -1, -2))
+    mu, q = np.linalg.eigh(_symmetric(inverse @ n @ np.swapaxes(inverse, -1, -2)))
+    return _symmetric(_with_spectrum(cholesky @ q, np.maximum(mu, 1.0)))
 
 
 def graded(points, tets, metrics, gradation, max_sweeps=GRADATION_SWEEPS):
@@ -100,7 +106,7 @@ def graded(points, tets, metrics, gradation, max_sweeps=GRADATION_SWEEPS):
     until no metric changes (or `max_sweeps`, after which the bound may not hold everywhere)."""
     if not gradation > 1.0:
         raise InvalidParameterError(f"gradation must exceed 1, got {gradation!r}")
-    edges = np.unique(np.sort(np.asarray(tets)[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
+    edges = unique_edges(tets)
     source = np.concatenate([edges[:, 0], edges[:, 1]])
     target = np.concatenate([edges[:, 1], edges[:, 0]])
     # Layers of edges with distinct targets, so each layer updates a node once (deterministic order).
@@ -129,10 +135,9 @@ def graded(points, tets, metrics, gradation, max_sweeps=GRADATION_SWEEPS):
 def rounded_in_log(metrics, step=LOG_METRIC_STEP):
     """exp(round(log M / step) step): SPD like M, and the same for inputs a last bit apart."""
     values, vectors = np.linalg.eigh(metrics)
-    log_metrics = np.round(np.einsum("nij,nj,nkj->nik", vectors, np.log(values), vectors) / step) * step
+    log_metrics = np.round(_with_spectrum(vectors, np.log(values)) / step) * step
     values, vectors = np.linalg.eigh(log_metrics)
-    result = np.einsum("nij,nj,nkj->nik", vectors, np.exp(values), vectors)
-    return 0.5 * (result + np.swapaxes(result, 1, 2))
+    return _symmetric(_with_spectrum(vectors, np.exp(values)))
 
 
 def metric_from_result(points, tets, values, target_error, h_min, h_max, gradation=DEFAULT_GRADATION):
