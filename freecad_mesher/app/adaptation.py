@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import InvalidParameterError
-from ..core.metric import BackgroundMetric, MAX_ANISOTROPY_RATIO
+from ..core.metric import BackgroundMetric, MAX_ANISOTROPY_RATIO, unique_edges
 
 _C_3D = 9.0 / 32.0
 
@@ -28,6 +28,17 @@ DEFAULT_RELATIVE_ERROR = 0.05  # of the field's peak magnitude
 # otherwise refine every unit edge of a graded zone again (measured on the plate with a hole at
 # gamma0 1.5: 10x too many vertices at 2.0).
 DEFAULT_GRADATION = 1.3
+# CalculiX's multi-threaded solve differs from run to run in the last bits (the plate with a hole:
+# von Mises up to 5e-10 MPa apart), and refinement is chaotic in its input: such a change in a few
+# tensors gave 9,013 instead of 9,863 nodes, or a mesh that fails. The field is rounded in log
+# space to this step, which absorbs that noise (a flip needs an entry within ~1e-12 of a rounding
+# boundary) and changes sizes by at most about 1e-6 relative.
+LOG_METRIC_STEP = 1e-6
+# A sweep carries a size demand at least one edge further, so settling takes about as many sweeps
+# as the graded zone is edges wide: a spike of size 0.003 in a grid of 9 x 9 x 9 cells took 14
+# sweeps (at 8, 193 of its edges still broke the bound); the plate with a hole at max_size 4
+# settles within 8. Settled sweeps stop early; the cap only ends a field that never settles.
+GRADATION_SWEEPS = 64
 
 
 def recovered_hessians(points, tets, values):
@@ -66,28 +77,68 @@ def metric_from_hessians(hessians, target_error, h_min, h_max):
         raise InvalidParameterError(f"h_max / h_min = {h_max / h_min:g} exceeds {MAX_ANISOTROPY_RATIO:g}")
     eigenvalues, vectors = np.linalg.eigh(hessians)
     sizes = np.clip(_C_3D / target_error * np.abs(eigenvalues), 1.0 / h_max ** 2, 1.0 / h_min ** 2)
-    return np.einsum("nij,nj,nkj->nik", vectors, sizes, vectors)
+    return _with_spectrum(vectors, sizes)
 
 
-def graded(points, tets, metrics, gradation):
-    """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d,
-    by intersecting each node's metric with its neighbours' grown ones (a few sweeps)."""
+def _with_spectrum(vectors, values):
+    """V diag(values) V^T, batched."""
+    return np.einsum("nij,nj,nkj->nik", vectors, values, vectors)
+
+
+def _symmetric(m):
+    return 0.5 * (m + np.swapaxes(m, -1, -2))
+
+
+def intersected(m, n):
+    """The intersection of the metrics m and n (batched): the metric whose unit ball is inscribed in
+    both, by simultaneous reduction (m = P P^T, n = P diag(mu) P^T, result P diag(max(1, mu)) P^T).
+    Unlike comparing sizes in m's eigenbasis, it does not depend on which eigenvectors an
+    isotropic or degenerate m happens to get, so a last-bit change of the input changes the
+    result by as little."""
+    cholesky = np.linalg.cholesky(m)
+    inverse = np.linalg.inv(cholesky)
+    mu, q = np.linalg.eigh(_symmetric(inverse @ n @ np.swapaxes(inverse, -1, -2)))
+    return _symmetric(_with_spectrum(cholesky @ q, np.maximum(mu, 1.0)))
+
+
+def graded(points, tets, metrics, gradation, max_sweeps=GRADATION_SWEEPS):
+    """Bound the size ratio between two mesh neighbours at metric distance d to 1 + (gradation - 1) d:
+    each node's metric is intersected with its neighbours' metrics grown by that factor, sweeping
+    until no metric changes (or `max_sweeps`, after which the bound may not hold everywhere)."""
     if not gradation > 1.0:
         raise InvalidParameterError(f"gradation must exceed 1, got {gradation!r}")
-    edges = np.unique(np.sort(np.asarray(tets)[:, [0, 1, 0, 2, 0, 3, 1, 2, 1, 3, 2, 3]].reshape(-1, 2), axis=1), axis=0)
+    edges = unique_edges(tets)
+    source = np.concatenate([edges[:, 0], edges[:, 1]])
+    target = np.concatenate([edges[:, 1], edges[:, 0]])
+    # Layers of edges with distinct targets, so each layer updates a node once (deterministic order).
+    order = np.lexsort((source, target))
+    source, target = source[order], target[order]
+    first_of_target = np.searchsorted(target, target)
+    rank = np.arange(len(target)) - first_of_target
+    layers = [np.flatnonzero(rank == r) for r in range(rank.max() + 1)] if len(rank) else []
     metrics = metrics.copy()
-    for _ in range(4):
-        for a, b in ((0, 1), (1, 0)):
-            i, j = edges[:, a], edges[:, b]
+    for _ in range(max_sweeps):
+        changed = 0.0
+        for layer in layers:
+            i, j = source[layer], target[layer]
             v = points[j] - points[i]
             length = np.sqrt(np.einsum("ni,nij,nj->n", v, metrics[i], v))
             grown = metrics[i] / (1.0 + (gradation - 1.0) * length)[:, None, None] ** 2
-            # Keep, per principal direction of node j, the larger of its own and the grown size demand.
-            values, vectors = np.linalg.eigh(metrics[j])
-            demand = np.einsum("nji,njk,nki->ni", vectors, grown, vectors)
-            raised = np.maximum(values, demand)
-            metrics[j] = np.einsum("nij,nj,nkj->nik", vectors, raised, vectors)
+            updated = intersected(metrics[j], grown)
+            scale = np.abs(metrics[j]).reshape(len(j), -1).max(axis=1)
+            changed = max(changed, float((np.abs(updated - metrics[j]).reshape(len(j), -1).max(axis=1) / scale).max()))
+            metrics[j] = updated
+        if changed < 1e-9:
+            break
     return metrics
+
+
+def rounded_in_log(metrics, step=LOG_METRIC_STEP):
+    """exp(round(log M / step) step): SPD like M, and the same for inputs a last bit apart."""
+    values, vectors = np.linalg.eigh(metrics)
+    log_metrics = np.round(_with_spectrum(vectors, np.log(values)) / step) * step
+    values, vectors = np.linalg.eigh(log_metrics)
+    return _symmetric(_with_spectrum(vectors, np.exp(values)))
 
 
 def metric_from_result(points, tets, values, target_error, h_min, h_max, gradation=DEFAULT_GRADATION):
@@ -95,7 +146,7 @@ def metric_from_result(points, tets, values, target_error, h_min, h_max, gradati
     points = np.asarray(points, dtype=float)
     tets = np.asarray(tets, dtype=np.int64)[:, :4]
     metrics = metric_from_hessians(recovered_hessians(points, tets, values), target_error, h_min, h_max)
-    return BackgroundMetric(points, tets, graded(points, tets, metrics, gradation))
+    return BackgroundMetric(points, tets, rounded_in_log(graded(points, tets, metrics, gradation)))
 
 
 @dataclass
