@@ -20,6 +20,7 @@ add_executable(fcm-aniso
   src/refinement.cpp
   src/merged_mesh.cpp
   src/cavity_fill.cpp
+  src/cavity_front.cpp
   src/metric_smoothing.cpp
   src/metric_flips.cpp
   src/metric_collapse.cpp

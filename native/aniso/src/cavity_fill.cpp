@@ -36,8 +36,6 @@ double orientation(const StarSet& stars, const Face& f, int apex) {
   return (stars.site(f[1]).point - a).cross(stars.site(f[2]).point - a).dot(stars.site(apex).point - a);
 }
 
-using Incidence = std::unordered_map<Face, std::vector<int>, IdArrayHash>;  // face -> apexes
-
 Incidence incidence_of(const std::vector<TetKey>& cells) {
   Incidence faces;
   faces.reserve(cells.size() * 3);
@@ -45,11 +43,6 @@ Incidence incidence_of(const std::vector<TetKey>& cells) {
     for (const auto& [face, apex] : faces_of(k)) faces[face].push_back(apex);
   return faces;
 }
-
-struct Hole {
-  Face face;
-  int apex;  // the vertex of the one cell holding it (the cavity lies on the other side)
-};
 
 // Hole faces grouped into cavities: two holes sharing an edge bound the same cavity.
 std::vector<std::vector<Hole>> cavities_of(const std::vector<Hole>& holes) {
@@ -170,15 +163,6 @@ std::vector<TetKey> cone_cells(const StarSet& stars, const std::vector<Hole>& ca
   return closes(stars, hole_faces, cells, existing) ? cells : std::vector<TetKey>();
 }
 
-// Mean-ratio quality of a cell, the worst over its vertices' metrics.
-double quality_in_own_metrics(const StarSet& stars, const TetKey& k) {
-  Vec3 p[4];
-  for (int i = 0; i < 4; ++i) p[i] = stars.site(k[i]).point;
-  double worst = 1e300;
-  for (int v : k) worst = std::min(worst, shape_in_metric(p, stars.site(v).metric).mean_ratio);
-  return worst;
-}
-
 struct Fill {
   std::vector<TetKey> cells;  // empty: no metric closes the cavity
   double worst_quality = -1;
@@ -231,6 +215,20 @@ Fill fill(const StarSet& stars, const std::vector<Hole>& cavity, const Incidence
   // Cones (when the Delaunay cells of the vertices miss a hole face, as in a constant metric
   // where every vertex metric gives the same triangulation).
   for (int v : vertices) consider(cone_cells(stars, cavity, v, existing));
+  if (best.cells.empty()) {
+    // The advancing front, from every site near the cavity: where the cavity meets the surface,
+    // sites of the mesh around it (a crease site between two of its vertices) may be needed to
+    // close it on the surface.
+    Vec3 margin = 0.1 * (high - low);
+    std::vector<int> near = stars.sites_in_box(low - margin, high + margin);
+    near.insert(near.end(), vertices.begin(), vertices.end());
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    std::vector<TetKey> cells = advancing_front_cells(stars, cavity, near, existing);
+    std::unordered_set<Face, IdArrayHash> hole_faces;
+    for (const Hole& h : cavity) hole_faces.insert(h.face);
+    if (!cells.empty() && closes(stars, hole_faces, cells, existing)) consider(std::move(cells));
+  }
   return best;
 }
 
@@ -271,6 +269,14 @@ std::size_t faces_off_surface(const StarSet& stars, const std::vector<TetKey>& c
 }
 
 }  // namespace
+
+double quality_in_own_metrics(const StarSet& stars, const TetKey& k) {
+  Vec3 p[4];
+  for (int i = 0; i < 4; ++i) p[i] = stars.site(k[i]).point;
+  double worst = 1e300;
+  for (int v : k) worst = std::min(worst, shape_in_metric(p, stars.site(v).metric).mean_ratio);
+  return worst;
+}
 
 bool on_surface(const StarSet& stars, int a, int b, int c) {
   const Site& p = stars.site(a);

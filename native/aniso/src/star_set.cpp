@@ -267,6 +267,12 @@ Changes StarSet::build_all_stars(const std::function<void(std::size_t)>& progres
   return changed;
 }
 
+std::vector<int> StarSet::sites_in_box(const Vec3& low, const Vec3& high) const {
+  std::vector<int> found;
+  grid_.query(low, high, found);
+  return found;
+}
+
 bool StarSet::has_site_within(const Vec3& p, const Metric& m, double r) const {
   Vec3 half = m.ball_box_half_extent(r);
   std::vector<int> near;

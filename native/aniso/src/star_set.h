@@ -65,6 +65,8 @@ class StarSet {
   int add_site(const Site& site);
   Changes build_all_stars(const std::function<void(std::size_t)>& progress);
 
+  // The sites in the axis-aligned box [low, high].
+  std::vector<int> sites_in_box(const Vec3& low, const Vec3& high) const;
   // True when a site lies within M-distance r of p (a grid query: no star is built).
   bool has_site_within(const Vec3& p, const Metric& m, double r) const;
   // The star a site at `site` would get, without inserting it (Pick_valid's look-ahead).
