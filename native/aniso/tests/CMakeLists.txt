@@ -51,6 +51,15 @@ aniso_check_file(aniso_plate_hole_closed ${CMAKE_SOURCE_DIR}/tests/data/plate_ho
                  --args "--metric 0.0625,0,0,0.0625,0,1 --seed 0"
                  --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_patch=0"
                  --expect-stat "restricted_facets_inconsistent=0")
+# The same plate under issue 4's result metric (CalculiX stresses of the max_size 8 mesh, relative
+# error 0.05, sizes up to 8 mm): two cavities at the hole's rim, through the thickness, that no
+# vertex metric closes (their hole faces come from stars of different metrics) stayed open, 31
+# boundary triangles off the surface; the advancing front (cavity_front.h) closes them.
+aniso_check_file(aniso_plate_result_metric_closed ${CMAKE_SOURCE_DIR}/tests/data/plate_hole.mesh
+                 --args "--metric-sol ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric.mesh ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric.sol --seed 0"
+                 --allow-inconsistent-stars
+                 --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_surface=0"
+                 --expect-stat "boundary_triangles_off_patch=0")
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
