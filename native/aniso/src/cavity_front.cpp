@@ -49,18 +49,20 @@ class Front {
     return true;
   }
 
-  // Closes the front step by step; the cells, or empty when it stalls.
+  // Closes the front step by step; the cells, or empty when it stalls or runs out of tries.
   std::vector<TetKey> run(std::size_t max_steps) {
     for (std::size_t step = 0; step < max_steps && !front_.empty(); ++step) {
-      double best_quality = -1;
+      const Best* best = nullptr;
       Oriented best_face{};
-      int best_apex = -1;
       for (const auto& [key, face] : front_) {
-        auto [apex, quality] = best_cell(face);
-        if (apex >= 0 && quality > best_quality) best_quality = quality, best_face = face, best_apex = apex;
+        auto cached = best_.find(key);
+        if (cached == best_.end()) cached = best_.emplace(key, best_cell(face)).first;
+        if (tries_ > kMaxTries) return {};
+        if (cached->second.apex >= 0 && (!best || cached->second.quality > best->quality))
+          best = &cached->second, best_face = face;
       }
-      if (best_apex < 0) return {};
-      close(best_face, best_apex);
+      if (!best) return {};
+      close(best_face, best->apex);
     }
     if (!front_.empty()) return {};
     return cells_;
@@ -76,8 +78,16 @@ class Front {
     return it->second;
   }
 
-  // The candidate that makes the best valid cell on `face`, with that cell's quality.
-  std::pair<int, double> best_cell(const Oriented& face) {
+  // A front face's best cell: its apex (-1 if none) and quality, and the box of every cell
+  // tested for it (only a change inside that box can change the answer).
+  struct Best {
+    int apex = -1;
+    double quality = -1;
+    CGAL::Bbox_3 tested;
+  };
+
+  // The best valid cell on `face` among its kRanked best-shaped candidates.
+  Best best_cell(const Oriented& face) {
     std::vector<std::pair<double, int>> ranked;
     for (int v : candidates_) {
       if (v == face[0] || v == face[1] || v == face[2]) continue;
@@ -85,9 +95,19 @@ class Front {
       ranked.push_back({quality_in_own_metrics(stars_, make_key(face[0], face[1], face[2], v)), v});
     }
     std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a > b; });
-    for (const auto& [quality, v] : ranked)
-      if (valid(face, v)) return {v, quality};
-    return {-1, -1.0};
+    if (ranked.size() > kRanked) ranked.resize(kRanked);
+    Best best;
+    best.tested = point(face[0]).bbox() + point(face[1]).bbox() + point(face[2]).bbox();
+    for (const auto& [quality, v] : ranked) {
+      ++tries_;
+      best.tested += point(v).bbox();
+      if (valid(face, v)) {
+        best.apex = v;
+        best.quality = quality;
+        break;
+      }
+    }
+    return best;
   }
 
   // The three faces of the cell (face, apex) other than `face`, each oriented with the cell on
@@ -176,6 +196,9 @@ class Front {
   }
 
   void close(const Oriented& f, int apex) {
+    CGAL::Bbox_3 changed = point(f[0]).bbox() + point(f[1]).bbox() + point(f[2]).bbox() + point(apex).bbox();
+    for (auto it = best_.begin(); it != best_.end();)
+      it = CGAL::do_overlap(it->second.tested, changed) ? best_.erase(it) : std::next(it);
     front_.erase(sorted(f));
     for (const Oriented& s : side_faces(f, apex)) {
       FaceKey key = sorted(s);
@@ -189,7 +212,14 @@ class Front {
   const StarSet& stars_;
   const std::vector<int>& candidates_;
   const Incidence& existing_;
+  // Candidates tried per front face, best-shaped first, and cells tested per cavity at most: a
+  // cavity the front cannot close (cells of the merge that overlap around it) otherwise cost
+  // minutes on the result-metric beam; the plate's largest closed cavity took 3149.
+  static constexpr std::size_t kRanked = 16;
+  static constexpr long kMaxTries = 8000;
   std::map<FaceKey, Oriented> front_;  // ordered: the same cavity closes the same way every run
+  std::map<FaceKey, Best> best_;       // cached per front face
+  long tries_ = 0;
   std::unordered_set<FaceKey, IdArrayHash> new_surface_;
   std::vector<FaceKey> walls_;
   std::vector<int> blockers_;  // vertices no new cell may contain

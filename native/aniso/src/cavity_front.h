@@ -7,7 +7,8 @@
 // crossed by no edge of the front or of the mesh's boundary near it (and crossing none of their
 // faces), with its centroid in the domain and each new face either inside the domain or on the
 // surface (then it is a surface face of the mesh, taken once). Exact predicates throughout; the
-// face that is closed each step is the one whose best cell is best. Empty when the front stalls.
+// face that is closed each step is the one whose best cell (of its 16 best-shaped candidates) is
+// best. Empty when the front stalls or has tested 8000 cells.
 #include <array>
 #include <unordered_map>
 #include <vector>
