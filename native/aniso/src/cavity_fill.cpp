@@ -341,6 +341,29 @@ FillCounts close_cavities(const StarSet& stars, std::vector<TetKey>& cells,
 
 namespace {
 
+// Cells none of whose faces is shared with another cell, all four on the surface: flat cells of
+// four sites of one curved patch, lying on the mesh's own boundary triangles there (stars agree on
+// such a cell under a strongly graded field). They hold no volume, and curving their mid-nodes
+// onto the patch turned them inside out (issue 4's plate, error 0.03 seed 2). Taken out unless
+// that leaves more surface edges unmatched. Returns how many were taken out.
+long remove_detached_surface_cells(const StarSet& stars, std::vector<TetKey>& cells) {
+  Incidence faces = incidence_of(cells);
+  auto detached = [&](const TetKey& k) {
+    for (const auto& [face, apex] : faces_of(k))
+      if (faces.at(face).size() != 1 || !on_surface(stars, face[0], face[1], face[2])) return false;
+    return true;
+  };
+  std::vector<TetKey> kept;
+  for (const TetKey& k : cells)
+    if (!detached(k)) kept.push_back(k);
+  if (kept.size() == cells.size() ||
+      mismatched_surface_faces(stars, incidence_of(kept)).size() > mismatched_surface_faces(stars, faces).size())
+    return 0;
+  long removed = long(cells.size() - kept.size());
+  cells = std::move(kept);
+  return removed;
+}
+
 // Cells of quality under kFillQuality with two faces on the boundary whose two other faces lie on
 // the surface too (flat cells on a curved patch or across a crease): taking one out moves the
 // boundary onto those two faces. Not when the edge they share is on the boundary already (the
@@ -425,6 +448,7 @@ void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statis
       counts.removed += third.removed;
     }
   }
+  statistics.set("detached_surface_cells_removed", double(remove_detached_surface_cells(stars, cells)));
   statistics.set("boundary_slivers_peeled", double(peel_boundary_slivers(stars, cells)));
   statistics.set("hole_faces_before_fill", double(counts.holes_before));
   statistics.set("surface_faces_mismatched_before_fill", double(mismatched_before));
