@@ -14,7 +14,10 @@ namespace {
 using Face = std::array<int, 3>;  // sorted site ids
 
 
-constexpr int kGrowthRounds = 3;         // layers of cells a stubborn cavity may take in
+// Layers of cells a stubborn cavity may take in: with the advancing front, issue 4's plate at
+// error 0.03 seed 1 closes its last cavity (at the hole's rim, through the thickness) in the
+// sixth (3: 1 cavity and 33 triangles off the surface left).
+constexpr int kGrowthRounds = 6;
 constexpr std::size_t kMetricsTried = 64;  // vertex metrics tried per cavity
 constexpr double kFillQuality = 0.2;    // a worse fill is taken in the last round only
 constexpr double kSurfaceTolerance = 0.05;  // x longest edge: centroid distance to a patch

@@ -5,7 +5,7 @@
 // when those cells close it exactly: every hole face taken once, every new inner face twice,
 // every other new face on the surface, nothing else touched; failing that (and a cone from one
 // of its vertices), by an advancing front (cavity_front.h). A cavity that nothing closes is
-// grown by the cells around it (up to a few layers) and tried again, and so is one whose best
+// grown by the cells around it (up to six layers) and tried again, and so is one whose best
 // fill has a cell of mean-ratio quality under 0.2 (taken in the last round); what is open after
 // that stays open and is counted (STATS cavities_unfilled, boundary_triangles_off_surface).
 // A second pass takes out the cells of surface faces whose edges are not shared by exactly two
