@@ -286,6 +286,12 @@ bool on_surface(const StarSet& stars, int a, int b, int c) {
   const Site& q = stars.site(b);
   const Site& r = stars.site(c);
   if (p.kind == SiteKind::interior || q.kind == SiteKind::interior || r.kind == SiteKind::interior) return false;
+  // On one patch: a face cutting across a crease, with a vertex on each side of it near the
+  // crease, passes the distance test below (the result-metric beam: 5 boundary triangles).
+  for (const Site* s : {&p, &q, &r})
+    if (s->kind == SiteKind::patch)
+      for (const Site* t : {&p, &q, &r})
+        if (!stars.domain().feature_on_patch(t->kind, t->feature, s->feature)) return false;
   double longest = std::max({(p.point - q.point).norm(), (q.point - r.point).norm(), (r.point - p.point).norm()});
   Vec3 centroid = (p.point + q.point + r.point) / 3.0;
   return stars.domain().nearest_on_patches(centroid).distance <= kSurfaceTolerance * longest;
