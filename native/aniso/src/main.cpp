@@ -27,7 +27,7 @@ const char* kUsage =
     "usage: fcm-aniso INPUT.mesh OUTPUT.mesh (--metric m11,m12,m13,m22,m23,m33 | --metric-sol BACKGROUND.mesh BACKGROUND.sol)\n"
     "                 [--alpha0 R] [--gamma0 G] [--rho0 R] [--sigma0 S] [--quality0 Q] [--sliver-min-radius R]\n"
     "                 [--inconsistency-min-radius R] [--inconsistency-max-distortion G] [--delta D] [--beta B]\n"
-    "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F]\n"
+    "                 [--cosphericity G] [--pick-tries N] [--min-separation L] [--boundary-snap F] [--boundary-gap L]\n"
     "                 [--crease-spacing L] [--metric-step S] [--seed N] [--max-vertices N] [--optimization-rounds N]\n"
     "       fcm-aniso --version\n";
 
@@ -67,6 +67,7 @@ CommandLine parse(int argc, char** argv) {
     else if (arg == "--pick-tries") p.pick_tries = int(parse_count(arg, value()));
     else if (arg == "--min-separation") p.min_separation = parse_positive(arg, value());
     else if (arg == "--boundary-snap") p.boundary_snap = parse_positive(arg, value());
+    else if (arg == "--boundary-gap") p.boundary_gap = parse_non_negative(arg, value());
     else if (arg == "--crease-spacing") p.crease_spacing = parse_positive(arg, value());
     else if (arg == "--metric-step") p.metric_step = parse_non_negative(arg, value());
     else if (arg == "--seed") p.seed = unsigned(parse_count(arg, value()));
@@ -142,8 +143,13 @@ int run(const CommandLine& cl) {
   statistics.set("optimization_moves", double(moves));
   statistics.set("vertices", double(mesh.vertex_count()));
   statistics.set("tets", double(mesh.tetrahedron_count()));
-  for (int rule = aniso::surface_ball; rule < aniso::rule_count; ++rule)
-    statistics.set(aniso::insertions_key(aniso::Rule(rule)), double(report.insertions[rule]));
+  for (int rule = aniso::surface_ball; rule < aniso::rule_count; ++rule) {
+    std::string key = aniso::insertions_key(aniso::Rule(rule));
+    statistics.set(key, double(report.insertions[rule]));
+    statistics.set(key + "_on_patch", double(report.on_patch[rule]));
+    statistics.set(key + "_on_crease", double(report.on_crease[rule]));
+  }
+  statistics.set("insertions_traded_for_facet", double(report.traded));
   statistics.set("abandoned_cells", double(report.abandoned));
   statistics.set("pick_valid_fallbacks", double(report.pick_fallbacks));
   statistics.set("stale_cells_rebuilt", double(report.stale_cells));

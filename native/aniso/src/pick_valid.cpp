@@ -32,7 +32,14 @@ bool PointPicker::place(const Vec3& p, const Metric& m, double scale, Site& site
       if (m.length(corner.point - site.point) < snap) return false;  // corners are sites already
   }
   site.metric = stars_.field().at(site.point);
-  return true;
+  // A point moved onto the boundary, or onto a crease (a surface ball's center can lie on one),
+  // must keep the gap; a surface ball's own center is as far from the sites as its radius.
+  bool moved = site.point != p || site.kind == SiteKind::crease;
+  return !moved || clear_of_sites(site);
+}
+
+bool PointPicker::clear_of_sites(const Site& site) const {
+  return !stars_.has_site_within(site.point, site.metric, parameters_.boundary_gap);
 }
 
 bool PointPicker::separated(const Star& star, const Site& p) const {

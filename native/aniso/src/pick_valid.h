@@ -23,7 +23,8 @@ class PointPicker {
 
   // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m; onto
   // the surface from boundary_snap * max(scale, 1));
-  // false when p falls onto a corner's neighbourhood or too close to an existing site.
+  // false when p falls onto a corner's neighbourhood, or was moved onto the boundary within
+  // boundary_gap of a site (clear_of_sites).
   bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
   // The point itself (rule 1's circumcenter, a restricted facet's surface point), placed as by `place` with
   // `scale` the cell's radius; not valid if unusable.
@@ -36,6 +37,7 @@ class PointPicker {
  private:
   int hits(const Star& star, const Site& p, double scale) const;
   bool separated(const Star& star, const Site& p) const;
+  bool clear_of_sites(const Site& site) const;  // no site within boundary_gap, in its own metric
 
   StarSet& stars_;
   const Parameters& parameters_;

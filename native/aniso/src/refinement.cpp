@@ -46,16 +46,26 @@ class Refiner {
       : stars_(stars), parameters_(parameters), picker_(stars, parameters) {}
 
   // The first surface rule that applies to a restricted facet.
-  Rule rule_for(const StarFacet& facet) const {
+  Rule rule_for(int v, const StarFacet& facet) const {
     if (facet.radius > parameters_.alpha0) return surface_ball;
     for (int id : facet.key) {
       const Site& s = stars_.site(id);
       if (!stars_.domain().feature_on_patch(s.kind, s.feature, facet.patch)) return surface_patch;
     }
     if (!on_surface(stars_, facet.key[0], facet.key[1], facet.key[2])) return surface_distance;
-    if (!stars_.facet_consistent(facet.key) && facet.radius >= parameters_.inconsistency_min_radius)
+    if (!stars_.facet_consistent(facet.key) && facet.radius >= parameters_.inconsistency_min_radius &&
+        distortion_over(v, facet.key) <= parameters_.inconsistency_max_distortion)
       return surface_inconsistent;
     return no_rule;
+  }
+
+  // The largest distortion between star v's metric and the metrics of a cell's or facet's vertices.
+  template <std::size_t N>
+  double distortion_over(int v, const std::array<int, N>& key) const {
+    double largest = 1.0;
+    for (int id : key)
+      if (id != v) largest = std::max(largest, distortion(stars_.site(v).metric, stars_.site(id).metric));
+    return largest;
   }
 
   // The first cell rule that applies to restricted cell `cell` of star v.
@@ -63,12 +73,8 @@ class Refiner {
     const Site& center = stars_.site(v);
     if (cell.radius >= parameters_.alpha0) return cell_size;
     Vec3 p[4];
-    double distortion = 1.0;
-    for (int i = 0; i < 4; ++i) {
-      const Site& s = stars_.site(cell.key[i]);
-      p[i] = s.point;
-      if (cell.key[i] != v) distortion = std::max(distortion, aniso::distortion(center.metric, s.metric));
-    }
+    for (int i = 0; i < 4; ++i) p[i] = stars_.site(cell.key[i]).point;
+    const double distortion = distortion_over(v, cell.key);
     if (distortion > parameters_.gamma0) return cell_size;
     CellShape shape = shape_in_metric(p, center.metric);
     if (cell.radius > parameters_.rho0 * shape.shortest_edge) return cell_radius_edge;
@@ -83,7 +89,7 @@ class Refiner {
 
   void push_star(int v) {
     for (const StarFacet& facet : stars_.star(v).facets) {
-      Rule rule = rule_for(facet);
+      Rule rule = rule_for(v, facet);
       if (rule) queue_.push({rule, facet.radius, v, entry_key(facet.key)});
     }
     for (const StarCell& cell : stars_.star(v).cells) {
@@ -118,13 +124,13 @@ class Refiner {
 
   // The rule that applies to the entry's cell or facet now, with the refinement point's
   // candidate (invalid when none is usable); no_rule when the entry is stale or fine.
-  Rule candidate_for(const Entry& e, Candidate& c) {
+  Rule candidate_for(const Entry& e, Candidate& c, bool& traded) {
     // A copy: the look-ahead stars of Pick_valid append to the sites, which may reallocate.
     const Metric m = stars_.site(e.star).metric;
     if (e.key[3] == kFacet) {
       const StarFacet* facet = stars_.restricted_facet(e.star, face_of(e.key));
       if (!facet) return no_rule;
-      Rule rule = rule_for(*facet);
+      Rule rule = rule_for(e.star, *facet);
       if (rule == e.rule) c = picker_.at(facet->surface_point, m, facet->radius);
       return rule;
     }
@@ -137,10 +143,19 @@ class Refiner {
     if (c.valid && c.site.kind == SiteKind::interior) {
       // A volume point in a surface Delaunay ball is traded for the ball's center (Delaunay
       // refinement's encroachment rule): left inside, it would sit next to the surface, below
-      // the separation the facet's own surface point needs.
+      // the separation the facet's own surface point needs. A ball under boundary_gap belongs
+      // to a fine facet whose center would make boundary edges below the range: neither point
+      // is inserted (trading anyway sampled cube-linear's faces at 0.6-0.8).
       if (const StarFacet* encroached = encroached_facet(c)) {
+        if (encroached->radius < parameters_.boundary_gap) {
+          c.valid = false;
+          return rule;
+        }
         Candidate surface = picker_.at(encroached->surface_point, stars_.site(encroached->key[0]).metric, encroached->radius);
-        if (surface.valid) c = std::move(surface);
+        if (surface.valid) {
+          c = std::move(surface);
+          traded = true;
+        }
       }
     }
     return rule;
@@ -192,7 +207,8 @@ class Refiner {
         break;
       }
       Candidate c;
-      Rule rule = candidate_for(e, c);
+      bool traded = false;
+      Rule rule = candidate_for(e, c, traded);
       if (rule == no_rule) continue;
       if (rule != e.rule) {
         queue_.push({rule, radius_of(e), e.star, e.key});
@@ -203,6 +219,9 @@ class Refiner {
         abandoned_.insert(abandoned_key(e.star, e.key));
         continue;
       }
+      report.traded += traded;
+      report.on_patch[rule] += c.site.kind == SiteKind::patch;
+      report.on_crease[rule] += c.site.kind == SiteKind::crease;
       std::vector<int> seeds(e.key.begin(), e.key.end());
       seeds.erase(std::remove(seeds.begin(), seeds.end(), kFacet), seeds.end());
       InsertResult inserted = stars_.insert(c.site, seeds, std::move(c.star));

@@ -39,6 +39,9 @@ std::string insertions_key(Rule rule);
 
 struct RefinementReport {
   long insertions[rule_count] = {};  // by rule
+  long on_patch[rule_count] = {};    // of those, sites placed on a patch / on a crease
+  long on_crease[rule_count] = {};
+  long traded = 0;           // cell refinement points traded for an encroached facet's surface point
   long abandoned = 0;        // bad cells / facets no usable refinement point was found for
   long pick_fallbacks = 0;   // Pick_valid returned a point with hits (no valid one in its tries)
   long stale_cells = 0;      // restricted cells that rebuilding the stars after a pass changed
