@@ -42,12 +42,14 @@ struct Parameters {
   double min_separation = 0.2;  // metric distance under which no site is inserted
   double boundary_snap = 0.5;   // x r_v: refinement points this close to a crease go onto it;
                                 // x max(r_v, 1) for the surface
-  double boundary_gap = 0.71;   // metric distance (in the new site's metric) under which no
-                                // point moved onto the boundary or onto a crease, nor a surface
-                                // ball's center traded for a volume point, is inserted: a boundary
-                                // edge below the length range [0.71, 1.41]. Without it the volume
-                                // rules oversampled cube-linear's faces (3,225 patch and 572 crease
-                                // sites; crease edges at mean length 0.46, 94.3 % of edges in range)
+  double boundary_gap = 0.71;   // metric distance (in the new site's metric) under which a
+                                // volume rule's point moved onto the boundary, the size rule's
+                                // surface point on a crease, or a surface ball's center traded for
+                                // a volume point is not inserted (GapGuard, pick_valid.h): a
+                                // boundary edge below the length range [0.71, 1.41]. Without it
+                                // cube-linear got 3,225 patch and 572 crease sites (crease edges at
+                                // mean length 0.46) and 94.3 % of edges in range. Not for the other
+                                // surface rules: guarding them too failed 6 of 9 plate adaptations
   double crease_spacing = 1.0;  // metric length between the initial crease samples
   double metric_step = 0.1;     // sites take the field with log M rounded to this (metric_field.h)
   unsigned seed = 0;

@@ -8,7 +8,7 @@ namespace aniso {
 PointPicker::PointPicker(StarSet& stars, const Parameters& parameters)
     : stars_(stars), parameters_(parameters), random_(parameters.seed) {}
 
-bool PointPicker::place(const Vec3& p, const Metric& m, double scale, Site& site) const {
+bool PointPicker::place(const Vec3& p, const Metric& m, double scale, GapGuard guard, Site& site) const {
   const Domain& domain = stars_.domain();
   const double snap = parameters_.boundary_snap * scale;
   // Onto the surface from at least half a unit edge: an interior site nearer than that makes
@@ -32,10 +32,10 @@ bool PointPicker::place(const Vec3& p, const Metric& m, double scale, Site& site
       if (m.length(corner.point - site.point) < snap) return false;  // corners are sites already
   }
   site.metric = stars_.field().at(site.point);
-  // A point moved onto the boundary, or onto a crease (a surface ball's center can lie on one),
-  // must keep the gap; a surface ball's own center is as far from the sites as its radius.
-  bool moved = site.point != p || site.kind == SiteKind::crease;
-  return !moved || clear_of_sites(site);
+  // Moved: by more than the rounding of a projection back onto a curved patch.
+  bool moved = m.length(site.point - p) > 1e-9 || site.kind == SiteKind::crease;
+  bool guarded = guard == GapGuard::boundary ? moved : guard == GapGuard::crease && site.kind == SiteKind::crease;
+  return !guarded || clear_of_sites(site);
 }
 
 bool PointPicker::clear_of_sites(const Site& site) const {
@@ -76,9 +76,9 @@ int PointPicker::hits(const Star& star, const Site& p, double scale) const {
   return count;
 }
 
-Candidate PointPicker::at(const Vec3& p, const Metric& m, double scale) {
+Candidate PointPicker::at(const Vec3& p, const Metric& m, double scale, GapGuard guard) {
   Candidate c;
-  if (!place(p, m, scale, c.site)) return c;
+  if (!place(p, m, scale, guard, c.site)) return c;
   if (stars_.has_site_within(c.site.point, c.site.metric, parameters_.min_separation)) {
     ++rejected_;
     return c;
@@ -100,7 +100,7 @@ Candidate PointPicker::pick_valid(const StarCell& cell, const Metric& m) {
     u *= std::cbrt(uniform(random_)) / std::max(u.norm(), 1e-300);
     Vec3 p = cell.center + m.inverse_stretch() * (parameters_.delta * cell.radius * u);
     Candidate c;
-    if (!place(p, m, cell.radius, c.site)) continue;
+    if (!place(p, m, cell.radius, GapGuard::boundary, c.site)) continue;
     // Too close to a site: refused before its star is built (most of Pick_valid's cost).
     if (stars_.has_site_within(c.site.point, c.site.metric, parameters_.min_separation)) continue;
     c.star = stars_.tentative_star(c.site);

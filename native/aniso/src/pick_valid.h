@@ -17,18 +17,24 @@ struct Candidate {
   int hits = 0;         // hitting sets of the returned point (0 unless Pick_valid gave up)
 };
 
+// Which placed points must keep boundary_gap from every site (in their own metric): the points
+// of the volume rules moved onto the boundary or onto a crease, the size rule's surface points
+// that fall on a crease (the creases are sampled at unit spacing up front), or none (the other
+// surface rules: their points close the surface and follow its curvature, nearer if need be).
+enum class GapGuard { none, crease, boundary };
+
 class PointPicker {
  public:
   PointPicker(StarSet& stars, const Parameters& parameters);
 
   // Moves p onto the patch / crease it encroaches on (within boundary_snap * scale in metric m; onto
   // the surface from boundary_snap * max(scale, 1));
-  // false when p falls onto a corner's neighbourhood, or was moved onto the boundary within
-  // boundary_gap of a site (clear_of_sites).
-  bool place(const Vec3& p, const Metric& m, double scale, Site& site) const;
+  // false when p falls onto a corner's neighbourhood, or within boundary_gap of a site where
+  // `guard` asks for the gap.
+  bool place(const Vec3& p, const Metric& m, double scale, GapGuard guard, Site& site) const;
   // The point itself (rule 1's circumcenter, a restricted facet's surface point), placed as by `place` with
   // `scale` the cell's radius; not valid if unusable.
-  Candidate at(const Vec3& p, const Metric& m, double scale);
+  Candidate at(const Vec3& p, const Metric& m, double scale, GapGuard guard);
   Candidate pick_valid(const StarCell& cell, const Metric& m);
 
   long fallbacks() const { return fallbacks_; }

@@ -131,14 +131,15 @@ class Refiner {
       const StarFacet* facet = stars_.restricted_facet(e.star, face_of(e.key));
       if (!facet) return no_rule;
       Rule rule = rule_for(e.star, *facet);
-      if (rule == e.rule) c = picker_.at(facet->surface_point, m, facet->radius);
+      if (rule == e.rule)
+        c = picker_.at(facet->surface_point, m, facet->radius, rule == surface_ball ? GapGuard::crease : GapGuard::none);
       return rule;
     }
     const StarCell* cell = find(e.star, e.key);
     if (!cell || !cell->in_domain) return no_rule;
     Rule rule = rule_for(e.star, *cell);
     if (rule != e.rule) return rule;
-    if (rule == cell_size) c = picker_.at(cell->center, m, cell->radius);
+    if (rule == cell_size) c = picker_.at(cell->center, m, cell->radius, GapGuard::boundary);
     if (!c.valid) c = picker_.pick_valid(*cell, m);
     if (c.valid && c.site.kind == SiteKind::interior) {
       // A volume point in a surface Delaunay ball is traded for the ball's center (Delaunay
@@ -151,7 +152,8 @@ class Refiner {
           c.valid = false;
           return rule;
         }
-        Candidate surface = picker_.at(encroached->surface_point, stars_.site(encroached->key[0]).metric, encroached->radius);
+        Candidate surface = picker_.at(encroached->surface_point, stars_.site(encroached->key[0]).metric,
+                                       encroached->radius, GapGuard::boundary);
         if (surface.valid) {
           c = std::move(surface);
           traded = true;

@@ -24,10 +24,16 @@ aniso_check(aniso_cube_stretched cube --args "--metric 0.25,0,0,0.25,0,4"
 # end (hundreds of inconsistent stars) and the merge must still close every cavity.
 # Cells under quality 0.2 are refilled the same way (0.09 without that pass); flips and smoothing
 # of the merged mesh (metric_collapse.h, metric_flips.h, metric_smoothing.h) lift the worst from
-# 0.21 to 0.46.
+# 0.21 to 0.46. Points moved onto the boundary keep boundary_gap from the sites and the facet
+# inconsistency rule is guarded by distortion (88 % of edges in range before, 94 % with).
 aniso_check(aniso_cube_graded_closed cube --graded-metric --allow-inconsistent-stars
             --expect-stat "cavities_unfilled=0" --expect-stat "metric_quality_min>=0.4"
-            --expect-stat "optimization_collapses>=1" --expect-stat "optimization_flips>=1")
+            --expect-stat "metric_edge_share_in_range>=0.93" --expect-stat "optimization_flips>=1")
+# With the inconsistency rules unguarded the same field leaves edges under 0.71, which the
+# collapses remove (none left to collapse with the defaults).
+aniso_check(aniso_cube_graded_collapses cube --graded-metric --allow-inconsistent-stars
+            --args "--inconsistency-max-distortion 100"
+            --expect-stat "cavities_unfilled=0" --expect-stat "optimization_collapses>=1")
 # The L prism (reflex crease) used to run past 120 s; now it ends in about a second, with
 # inconsistent stars at the reflex crease whose cavities the merge closes (cones where the
 # Delaunay cells of the cavity miss a hole face).
