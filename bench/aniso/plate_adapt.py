@@ -2,8 +2,9 @@
 computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anisotropic meshes
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
-    /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,4,3,2] [--reference 1.5] [--adapt 4]
-        [--error 0.1,0.05] [--cycles 1] [--out bench/aniso/results] [--reference-from FILE.json]
+    /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,5,4,3,2.5,2] [--reference 1.5] [--adapt 8]
+        [--error 0.1,0.05] [--seeds 0] [--cycles 1] [--out bench/aniso/results]
+        [--reference-from FILE.json]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
 The face x = 0 is held in x only and two of its corners in y and z (no rigid motion, no clamping
@@ -13,6 +14,12 @@ stress within 1 mm of the hole (the concentration); its error is against the iso
 for each adapted mesh the isotropic mesh it is measured against: the one with the fewest nodes
 whose error is no larger (the nodal peak does not converge monotonically, so no interpolation
 between isotropic sizes), with the node ratio. An adaptation that fails is a row with its error.
+
+An adaptation starts from the isotropic mesh at `--adapt` and its metric's sizes reach up to it:
+away from the hole the stress is uniform and the adapted mesh is as coarse as that start, so
+`--adapt` must be coarser than the isotropic meshes it is to beat (at 4, the adapted mesh could
+never have half the nodes of the isotropic mesh at 4). Each error runs once per `--seeds` seed,
+which shows how often the anisotropic mesher meshes the part.
 """
 import argparse
 import json
@@ -108,17 +115,18 @@ def isotropic_run(size):
     return entry
 
 
-def adapted_runs(size, relative_error, cycles):
-    """The anisotropic rows of one adaptation. Its isotropic start is the mesh at `size`, which is
-    the --iso row of that size when --iso lists it (the defaults do: 4)."""
+def adapted_runs(size, relative_error, seed, cycles):
+    """The anisotropic rows of one adaptation. Its isotropic start is the mesh at `size` (with the
+    seed given), which is the --iso row of that size when --iso lists it (the defaults do: 8)."""
+    name = f"anisotropic, error {relative_error:g}, seed {seed}"
     doc, analysis, plate = plate_document()
     try:
         steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
-                                working_dir=f"/tmp/plate_adapt_{size:g}_{relative_error:g}")
-        entries = [row(f"anisotropic, error {relative_error:g}, cycle {i}", size, step.mesh, step.result,
-                       step.mesh_seconds, step.solve_seconds) for i, step in enumerate(steps) if i > 0]
+                                seed=seed, working_dir=f"/tmp/plate_adapt_{size:g}_{relative_error:g}_{seed}")
+        entries = [row(f"{name}, cycle {i}", size, step.mesh, step.result, step.mesh_seconds, step.solve_seconds)
+                   for i, step in enumerate(steps) if i > 0]
     except Exception as error:  # noqa: BLE001  (a failed adaptation is a result of this benchmark)
-        entries = [{"mesh": f"anisotropic, error {relative_error:g}", "size": size, "failed": str(error)}]
+        entries = [{"mesh": name, "size": size, "failed": str(error)}]
     FreeCAD.closeDocument(doc.Name)
     return entries
 
@@ -131,11 +139,13 @@ def isotropic_match(entry, isotropic_rows):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--iso", default="8,6,4,3,2", help="isotropic max sizes (mm)")
+    parser.add_argument("--iso", default="8,6,5,4,3,2.5,2", help="isotropic max sizes (mm)")
     parser.add_argument("--reference", type=float, default=1.5, help="finest isotropic max size (mm)")
     parser.add_argument("--reference-from", help="a plate_adapt.json whose reference to reuse (skips its run)")
-    parser.add_argument("--adapt", type=float, default=4.0, help="max size of the adaptation (mm); 0: none")
+    parser.add_argument("--adapt", type=float, default=8.0,
+                        help="start and largest size of the adaptation (mm); 0: none")
     parser.add_argument("--error", default="0.1,0.05", help="relative interpolation errors, one adaptation each")
+    parser.add_argument("--seeds", default="0", help="mesher seeds, one adaptation each per error")
     parser.add_argument("--cycles", type=int, default=1)
     parser.add_argument("--out", default=str(HERE / "results"))
     arguments = parser.parse_args()
@@ -148,14 +158,15 @@ def main():
     for entry in rows + [reference]:
         entry["error_pct"] = _error_pct(entry, reference)
     isotropic_rows = list(rows)  # not the reference: its error is 0 by definition
-    if arguments.adapt > 0:
-        for relative_error in (float(e) for e in arguments.error.split(",") if e):
-            for entry in adapted_runs(arguments.adapt, relative_error, arguments.cycles):
-                if "failed" not in entry:
-                    entry["error_pct"] = _error_pct(entry, reference)
-                    match = isotropic_match(entry, isotropic_rows)
-                    entry["isotropic_match"] = match and {"size": match["size"], "nodes": match["nodes"]}
-                rows.append(entry)
+    adaptations = [(float(e), int(seed)) for e in arguments.error.split(",") if e
+                   for seed in arguments.seeds.split(",") if seed] if arguments.adapt > 0 else []
+    for relative_error, seed in adaptations:
+        for entry in adapted_runs(arguments.adapt, relative_error, seed, arguments.cycles):
+            if "failed" not in entry:
+                entry["error_pct"] = _error_pct(entry, reference)
+                match = isotropic_match(entry, isotropic_rows)
+                entry["isotropic_match"] = match and {"size": match["size"], "nodes": match["nodes"]}
+            rows.append(entry)
     table = _table(rows, reference)
     print(table)
     out = Path(arguments.out)
@@ -192,7 +203,19 @@ def _table(rows, reference):
         lines.append(f"| {entry['mesh']} | {entry['size']:g} | {entry['nodes']} | {entry['tets']} | "
                      f"{entry['peak_mpa']:.2f} | {entry['error_pct']:+.2f} % | {entry['mesh_s']} | "
                      f"{entry['solve_s']} | {'' if stars is None else stars} | {compared} |")
-    return "\n".join(lines)
+    return "\n".join(lines + ["", _summary(rows)])
+
+
+def _summary(rows):
+    """How many adaptations meshed, and how many of those met the target (at most half the nodes
+    of the isotropic mesh as accurate)."""
+    adapted = [entry for entry in rows if entry["mesh"].startswith("anisotropic")]
+    meshed = [entry for entry in adapted if "failed" not in entry]
+    halved = [entry for entry in meshed if entry["isotropic_match"] is None
+              or entry["nodes"] <= 0.5 * entry["isotropic_match"]["nodes"]]
+    return (f"Adaptations meshed: {len(meshed)} of {len(adapted)}. Of those, with at most half the nodes of the "
+            f"fewest-node isotropic mesh as accurate (or more accurate than every isotropic mesh): "
+            f"{len(halved)} of {len(meshed)}.")
 
 
 if __name__ == "__main__":
