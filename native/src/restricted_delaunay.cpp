@@ -32,7 +32,11 @@ VertexHandle RestrictedDelaunay::insert(const WeightedPoint& p, VertexInfo info,
   } else {
     v = tr_.insert(p, hint_);
   }
-  if (v == VertexHandle() || tr_.number_of_vertices() == before) return VertexHandle();
+  // In dimension 3 the point was checked above, so CGAL made a new vertex, even where it hid others
+  // (the unweighted vertices inside a protecting ball): the count then stays or drops. Taking an
+  // unchanged count for a duplicate there left the ball's vertex without its info and hint_ on a
+  // destroyed cell (a crash on the plate with a hole at max size 2, with crease splits).
+  if (v == VertexHandle() || (dimension_before < 3 && tr_.number_of_vertices() == before)) return VertexHandle();
   info.id = next_vertex_id_++;
   v->info() = info;
   hint_ = v->cell();

@@ -100,3 +100,8 @@ add_test(NAME surface_grid_cylinder COMMAND fcm_surface_grid_test ${CMAKE_CURREN
 fcm_library_test(fcm_relocation_undo_test relocation_undo_test.cpp)
 add_test(NAME relocation_undo_bracket COMMAND fcm_relocation_undo_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(relocation_undo_bracket PROPERTIES TIMEOUT 120)
+
+# A weighted point hiding one vertex (the count stays) still gives its vertex, info and cells.
+fcm_library_test(fcm_hiding_insert_test hiding_insert_test.cpp)
+add_test(NAME hiding_insert_bracket COMMAND fcm_hiding_insert_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
+set_tests_properties(hiding_insert_bracket PROPERTIES TIMEOUT 120)

@@ -17,37 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "aabb_domain.h"
-#include "criteria.h"
-#include "fcm/medit_mesh.h"
-#include "initialization.h"
-#include "protecting_balls.h"
-#include "psc.h"
-#include "refinement.h"
+#include "refined_mesh.h"
 #include "restricted_delaunay.h"
 #include "tet_quality.h"
 #include "vertex_relocation.h"
 
 namespace {
-
-struct Mesh {
-  fcm::AabbDomain domain;
-  fcm::SizeField sizes;
-  fcm::CreaseProtection protection;
-  fcm::RestrictedDelaunay rd;
-  Mesh(const fcm::Psc& psc, double max_size)
-      : domain(psc, max_size),
-        sizes(psc, max_size, {}),
-        protection(psc, domain, sizes, max_size / 50, max_size / 10),
-        rd(domain) {
-    fcm::initialize_mesh(rd, protection, max_size);
-    fcm::Criteria criteria{max_size, max_size / 50, max_size / 10, 2.0, 2.0, sizes};
-    fcm::ProgressCallback quiet = [](const std::string&, long, long, const std::string&) {};
-    fcm::Refinement refinement(rd, protection, criteria, 5000000, quiet);
-    long inserted = 0;
-    refinement.run(0, inserted);
-  }
-};
 
 fcm::VertexHandle vertex_with_id(const fcm::RegularTriangulation& tr, std::uint64_t id) {
   for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
@@ -122,15 +97,6 @@ void relocate_plainly(fcm::RestrictedDelaunay& rd, fcm::VertexHandle v, const fc
   rd.insert(fcm::WeightedPoint(origin, 0), info, fresh);
 }
 
-fcm::VertexHandle nearest_neighbour(const fcm::RegularTriangulation& tr, fcm::VertexHandle v) {
-  std::vector<fcm::VertexHandle> neighbours;
-  tr.finite_adjacent_vertices(v, std::back_inserter(neighbours));
-  fcm::VertexHandle nearest = neighbours.front();
-  for (fcm::VertexHandle u : neighbours)
-    if (CGAL::squared_distance(fcm::position(u), fcm::position(v)) < CGAL::squared_distance(fcm::position(nearest), fcm::position(v)))
-      nearest = u;
-  return nearest;
-}
 
 void fill_dihedral_caches(const fcm::RegularTriangulation& tr) {
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) fcm::dihedral_range(c);
@@ -156,7 +122,7 @@ int move_in_place(fcm::RestrictedDelaunay& rd, const std::vector<std::uint64_t>&
   for (std::size_t k = 1; k < ids.size(); k += 3) {
     fcm::VertexHandle v = vertex_with_id(rd.triangulation(), ids[k]);
     if (v == fcm::VertexHandle()) continue;
-    const fcm::VertexHandle nearest = nearest_neighbour(rd.triangulation(), v);
+    const fcm::VertexHandle nearest = fcm_test::nearest_neighbour(rd.triangulation(), v);
     fresh.clear();
     moved += rd.move_in_place(v, fcm::position(v) + 0.05 * (fcm::position(nearest) - fcm::position(v)), fresh);
   }
@@ -166,13 +132,9 @@ int move_in_place(fcm::RestrictedDelaunay& rd, const std::vector<std::uint64_t>&
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s INPUT.mesh MAX_SIZE\n", argv[0]);
-    return 2;
-  }
-  const fcm::Psc psc = fcm::build_validated_psc(fcm::read_medit(argv[1]));
-  const double max_size = std::atof(argv[2]);
-  auto undone = std::make_unique<Mesh>(psc, max_size), plain = std::make_unique<Mesh>(psc, max_size);
+  const auto [psc, max_size] = fcm_test::psc_and_size(argc, argv);
+  auto undone = std::make_unique<fcm_test::RefinedMesh>(psc, max_size);
+  auto plain = std::make_unique<fcm_test::RefinedMesh>(psc, max_size);
   if (state(undone->rd.triangulation()) != state(plain->rd.triangulation())) {
     std::printf("FAILED: two refinements of the same input differ\n");
     return 1;
@@ -186,7 +148,7 @@ int main(int argc, char** argv) {
     fcm::VertexHandle a = vertex_with_id(undone->rd.triangulation(), ids[k]);
     fcm::VertexHandle b = vertex_with_id(plain->rd.triangulation(), ids[k]);
     // 60 % of the way to the nearest neighbour: far enough to need flips.
-    const fcm::VertexHandle nearest = nearest_neighbour(plain->rd.triangulation(), b);
+    const fcm::VertexHandle nearest = fcm_test::nearest_neighbour(plain->rd.triangulation(), b);
     const fcm::Point target = fcm::position(b) + 0.6 * (fcm::position(nearest) - fcm::position(b));
     relocate_and_restore(undone->rd, a, target, restored);
     relocate_plainly(plain->rd, b, target);
