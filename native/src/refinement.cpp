@@ -1,5 +1,7 @@
 #include "refinement.h"
 
+#include <set>
+
 #include <algorithm>
 
 #include "initialization.h"
@@ -85,7 +87,40 @@ bool Refinement::reprotect(const std::vector<int>& changed_balls) {
     insert_protecting_ball(rd_, protection_, b, fresh_);
     enqueue(fresh_);
   }
+  for (int b : changed_balls) clear_ball(b);
   return true;
+}
+
+// A ball that grew (or a new one) can cover vertices that lay outside the old balls. CGAL deletes
+// those whose power cell empties; the others would stay inside the ball, where no vertex belongs
+// (VertexRelocation refuses such moves), and a later insertion can hide them, deleting a vertex a
+// caller still holds (the relocation undo then rebuilt cells around a deleted vertex: a crash on
+// the plate with a hole at max size 2 once crease segments split under slivers). The covered
+// vertices are found from the ball's vertex outwards, through vertices inside the ball.
+void Refinement::clear_ball(int ball) {
+  const ProtectingBall& b = protection_.balls()[ball];
+  if (b.vertex == VertexHandle()) return;
+  const RegularTriangulation& tr = rd_.triangulation();
+  const double r2 = b.radius * b.radius;
+  std::vector<VertexHandle> frontier{b.vertex}, covered, adjacent;
+  std::set<VertexHandle> seen{b.vertex};
+  while (!frontier.empty()) {
+    VertexHandle v = frontier.back();
+    frontier.pop_back();
+    adjacent.clear();
+    tr.finite_adjacent_vertices(v, std::back_inserter(adjacent));
+    for (VertexHandle u : adjacent) {
+      if (!seen.insert(u).second || CGAL::squared_distance(position(u), b.center) >= r2) continue;
+      frontier.push_back(u);
+      if (u->info().ball < 0 && u->info().dimension != VertexDimension::far) covered.push_back(u);
+    }
+  }
+  for (VertexHandle u : covered) {
+    fresh_.clear();
+    rd_.remove(u, fresh_);
+    enqueue(fresh_);
+  }
+  covered_vertices_removed_ += static_cast<long>(covered.size());
 }
 
 bool Refinement::apply(const SteinerPoint& steiner, CellHandle source) {
@@ -290,6 +325,7 @@ void Refinement::add_statistics(Statistics& statistics) const {
   statistics.set("independent_sets", independent_sets_);
   statistics.set("protection_refinements", protection_refinements_);
   statistics.set("crease_edge_repairs", crease_repairs_);
+  statistics.set("covered_vertices_removed", covered_vertices_removed_);
   statistics.set("skipped_min_size_guard", skipped_guard_);
   statistics.set("skipped_protection_guard", skipped_protection_guard_);
   statistics.set("unrefined_facets", facets_left);

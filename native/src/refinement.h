@@ -69,6 +69,8 @@ class Refinement {
   bool insert(const SteinerPoint& steiner, CellHandle source = CellHandle());  // false if hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
+  // Removes the unweighted vertices a (re)inserted ball covers; see reprotect.
+  void clear_ball(int ball);
   // Splits the protection where two consecutive balls are not joined by an edge; true if it did.
   bool repair_crease_edges();
   int count_missing_crease_edges() const;
@@ -91,6 +93,7 @@ class Refinement {
   long skipped_guard_ = 0;
   long skipped_protection_guard_ = 0;
   long crease_repairs_ = 0;
+  long covered_vertices_removed_ = 0;  // unweighted vertices a reinserted ball covered
   long independent_sets_ = 0;
 };
 
