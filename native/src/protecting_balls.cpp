@@ -3,13 +3,23 @@
 // inserted inside a ball):
 //   - consecutive balls overlap (r_a + r_b > chord),
 //   - balls that are not consecutive do not intersect,
-//   - a ball does not reach a patch or a crease it does not lie on.
+//   - a ball does not reach a patch or a crease it does not lie on,
+//   - a ball leaves room for a vertex between it and a foreign crease farther than its size.
 // Radii start at 0.6 x the longer adjacent spacing, so consecutive balls always overlap
 // (0.6 + 0.6 > 1). Adjacent segments are graded within 2x: segments are split in halves, so a
 // tighter bound would make every split force its neighbours' splits all along the chain (a
 // torus seam with one corner conflict ended 32 times finer than its size everywhere). Radii then
-// shrink where clearance or a non-adjacent ball demands; a segment whose balls stop overlapping
-// is split.
+// shrink where clearance, room or a non-adjacent ball demands; a segment whose balls stop
+// overlapping is split.
+//
+// Room: where a foreign crease lies at a distance d above the size (the two creases of a face
+// 1.1 sizes wide), the edge from a ball to it is too long and only a patch vertex between them
+// can break it. That vertex owns the midpoint only if the midpoint's power distance to the ball,
+// (d/2)^2 - r^2, exceeds its squared distance to the vertex, about (s/2)^2 for a vertex placed
+// between the ball and its neighbour (spacing s): r^2 + (s/2)^2 <= (d/2)^2. Without this room the
+// refinement chased the neck between the balls with ever closer points: a beam 1000 mm wide at
+// max_size 880 (crease spacing 800, radii 450) got 28 vertices on each face's mid-line, 223 in
+// all; with it the spacing halves to 400 and the beam takes 176.
 #include "protecting_balls.h"
 
 #include <algorithm>
@@ -86,6 +96,27 @@ CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, con
   settle();
 }
 
+std::vector<int> CreaseProtection::own_creases(int ball) const {
+  const ProtectingBall& b = balls_[ball];
+  return b.dimension == VertexDimension::corner ? corner_creases_[b.feature] : std::vector<int>{b.feature};
+}
+
+double CreaseProtection::own_size(int ball) const {
+  const ProtectingBall& b = balls_[ball];
+  return b.dimension == VertexDimension::corner ? sizes_.corner(b.feature) : sizes_.crease(b.feature);
+}
+
+double CreaseProtection::roomy_radius(int ball, double radius) const {
+  const ProtectingBall& b = balls_[ball];
+  double spacing = 0;
+  for (int n : neighbours_[ball]) spacing = std::max(spacing, distance(b.center, balls_[n].center));
+  // Only a crease nearer than sqrt((2r)^2 + s^2) can ask for a smaller radius.
+  double reach = std::sqrt(4 * radius * radius + spacing * spacing);
+  double d = domain_.distance_to_other_creases(b.center, reach, own_creases(ball));
+  if (d <= own_size(ball) || d >= reach) return radius;  // an edge to it may stay, or it is far enough
+  return std::min(radius, 0.5 * std::sqrt(std::max(0.0, d * d - spacing * spacing)));
+}
+
 int CreaseProtection::add_crease_ball(int chain, double arc) {
   ProtectingBall ball;
   ball.center = psc_.creases[chain].point_at(arc, psc_.points);
@@ -155,16 +186,14 @@ void CreaseProtection::compute_radii() {
     // A corner ball reaches almost to its nearest neighbour: where creases meet at an acute
     // angle, the first samples must stay small (they face each other), and a large corner ball
     // still overlaps them.
-    double own_size = corner ? sizes_.corner(ball.feature) : sizes_.crease(ball.feature);
-    double r = neighbours_[i].empty() ? 0.5 * own_size
+    double r = neighbours_[i].empty() ? 0.5 * own_size(static_cast<int>(i))
                : corner               ? kCornerReach * shortest
                                       : kSpacingToRadius * longest;
     const std::vector<int>& own_patches =
         corner ? psc_.patches_of_vertex(ball.feature) : psc_.patches_of_crease(ball.feature);
     r = std::min(r, kClearance * domain_.distance_to_other_patches(ball.center, r / kClearance, own_patches));
-    std::vector<int> own_creases = corner ? corner_creases_[ball.feature] : std::vector<int>{ball.feature};
-    r = std::min(r, kClearance * domain_.distance_to_other_creases(ball.center, r / kClearance, own_creases));
-    ball.radius = r;
+    r = std::min(r, kClearance * domain_.distance_to_other_creases(ball.center, r / kClearance, own_creases(static_cast<int>(i))));
+    ball.radius = roomy_radius(static_cast<int>(i), r);
   }
   // Non-adjacent balls that intersect both shrink; a sweep along x finds the candidate pairs.
   std::vector<int> order(balls_.size());
@@ -215,10 +244,10 @@ bool CreaseProtection::fits(int ball, double radius) const {
       return false;
   bool corner = b.dimension == VertexDimension::corner;
   const std::vector<int>& own_patches = corner ? psc_.patches_of_vertex(b.feature) : psc_.patches_of_crease(b.feature);
-  std::vector<int> own_creases = corner ? corner_creases_[b.feature] : std::vector<int>{b.feature};
   double reach = radius / kClearance;
   return domain_.distance_to_other_patches(b.center, reach, own_patches) >= reach &&
-         domain_.distance_to_other_creases(b.center, reach, own_creases) >= reach;
+         domain_.distance_to_other_creases(b.center, reach, own_creases(ball)) >= reach &&
+         roomy_radius(ball, radius) >= radius;
 }
 
 std::vector<std::pair<int, int>> CreaseProtection::splits_needed() {

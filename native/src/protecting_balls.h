@@ -47,6 +47,10 @@ class CreaseProtection {
   int unresolved_conflicts() const { return unresolved_conflicts_; }
 
  private:
+  std::vector<int> own_creases(int ball) const;  // the creases it lies on, sorted
+  double own_size(int ball) const;
+  // `radius`, or less where the room rule (see protecting_balls.cpp) asks for less.
+  double roomy_radius(int ball, double radius) const;
   int add_crease_ball(int chain, double arc);
   bool can_split(int chain, int k) const;
   void insert_split(int chain, int k);

@@ -20,6 +20,9 @@ fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
 fcm_check(mesh_wedge wedge --args "--max-size 2")
 fcm_check(mesh_plate plate --args "--max-size 2")
+# Room between facing creases (protecting_balls.cpp): faces 10 wide at max-size 9 need a vertex
+# between the creases; without room for it the refinement took 465 vertices and 21 s here.
+fcm_check(room_long_box long_box --args "--max-size 9" --expect-stat "vertices<=250" --expect-stat "min_dihedral>=20")
 # Modes (paper's comparison) and the quality the optimisation must reach (issue 3: 20 degrees).
 fcm_check(mode_refine cube --args "--max-size 2 --mode refine" --expect-stat "batches=1" --expect-stat "nodt_moves=0")
 fcm_check(mode_refine_then_optimize cylinder --args "--max-size 2 --mode refine-then-optimize"
