@@ -19,7 +19,7 @@
 // between the ball and its neighbour (spacing s): r^2 + (s/2)^2 <= (d/2)^2. Without this room the
 // refinement chased the neck between the balls with ever closer points: a beam 1000 mm wide at
 // max_size 880 (crease spacing 800, radii 450) got 28 vertices on each face's mid-line, 223 in
-// all; with it the spacing halves to 400 and the beam takes 176.
+// all; with it the spacing halves to 400 and the beam takes 152.
 #include "protecting_balls.h"
 
 #include <algorithm>
