@@ -29,7 +29,12 @@
 namespace fcm {
 namespace {
 constexpr double kSpacingToRadius = 0.6;
-constexpr double kClearance = 0.9;      // keep 10 % distance from foreign features
+// Keep 10 % distance from foreign features and non-adjacent balls. Correctness needs only
+// disjoint balls (the radical point of two consecutive balls on their chord has negative power to
+// both and non-negative power to any ball it lies outside); the 10 % is caution, measured: with
+// facing balls allowed to touch, the 8000 x 1000 x 1000 beam got a 0.85 degree tet at max_size
+// 1000 and 753 vertices instead of 148 at 900.
+constexpr double kClearance = 0.9;
 constexpr double kMinimalOverlap = 1.02;  // r_a + r_b >= 1.02 chord
 constexpr double kCornerReach = 0.85;
 constexpr double kMaxReach = 0.95;  // a ball never reaches a neighbour's center (it would hide it)
