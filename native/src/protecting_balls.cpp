@@ -321,4 +321,14 @@ std::vector<int> CreaseProtection::refine_around(int ball) {
 
 std::vector<int> CreaseProtection::split_segment(int chain, int k) { return apply_splits({{chain, k}}); }
 
+std::optional<std::pair<int, int>> CreaseProtection::segment_between(int a, int b) const {
+  for (std::size_t i = 0; i < chains_.size(); ++i) {
+    const std::vector<int>& balls = chains_[i].balls;
+    for (std::size_t k = 0; k + 1 < balls.size(); ++k)
+      if ((balls[k] == a && balls[k + 1] == b) || (balls[k] == b && balls[k + 1] == a))
+        return std::make_pair(static_cast<int>(i), static_cast<int>(k));
+  }
+  return std::nullopt;
+}
+
 }  // namespace fcm

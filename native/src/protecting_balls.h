@@ -2,6 +2,8 @@
 // Protection of corners and creases by weighted points (balls), so that the regular triangulation
 // keeps every crease segment between consecutive balls as an edge (the DelPSC approach that the
 // paper lists as future work, and that CGAL Mesh_3 uses for features).
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "aabb_domain.h"
@@ -41,6 +43,8 @@ class CreaseProtection {
   std::vector<int> refine_around(int ball);
   // Splits one segment (between chains()[chain].balls[k] and [k+1]); same return convention.
   std::vector<int> split_segment(int chain, int k);
+  // The segment (chain, k) joining balls a and b, if they are consecutive on a chain.
+  std::optional<std::pair<int, int>> segment_between(int a, int b) const;
 
   // Pairs of consecutive balls that still do not overlap or non-adjacent balls that still
   // intersect after the guard stopped the splitting.

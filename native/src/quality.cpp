@@ -8,11 +8,11 @@
 
 #include "fcm/mesher.h"
 #include "geometry_types.h"
+#include "tet_quality.h"
 
 namespace fcm {
 
 void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics) {
-  static const int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
   double min_dihedral = 180, max_dihedral = 0, min_ratio = 1, sum_ratio = 0;
   long under[3] = {0, 0, 0};
   const double thresholds[3] = {5, 10, 15};
@@ -24,13 +24,8 @@ void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics) {
       p[k] = Point(x[0], x[1], x[2]);
     }
     double tet_min = 180, tet_max = 0;
-    for (const auto& e : kEdges) {
-      // Dihedral angle at edge (a, b) between the faces through c and through d.
-      Vector axis = p[e[1]] - p[e[0]];
-      Vector nc = CGAL::cross_product(axis, p[e[2]] - p[e[0]]);
-      Vector nd = CGAL::cross_product(axis, p[e[3]] - p[e[0]]);
-      double denominator = std::sqrt(nc.squared_length() * nd.squared_length());
-      double angle = denominator > 0 ? std::acos(std::clamp(nc * nd / denominator, -1.0, 1.0)) * 180 / M_PI : 0;
+    for (const auto& e : kTetEdges) {
+      double angle = dihedral_at_edge(p[e[0]], p[e[1]], p[e[2]], p[e[3]]);
       tet_min = std::min(tet_min, angle);
       tet_max = std::max(tet_max, angle);
     }
@@ -51,7 +46,7 @@ void add_quality_statistics(const MeditMesh& mesh, Statistics& statistics) {
   std::vector<std::pair<int, int>> edges;
   edges.reserve(6 * count);
   for (std::size_t t = 0; t < count; ++t)
-    for (const auto& e : kEdges) {
+    for (const auto& e : kTetEdges) {
       int a = mesh.tetrahedra[4 * t + e[0]], b = mesh.tetrahedra[4 * t + e[1]];
       edges.emplace_back(std::min(a, b), std::max(a, b));
     }

@@ -112,6 +112,7 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   std::sort(slivers.begin(), slivers.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto [id, c] : slivers) {
     if (c->info().id != id) continue;  // destroyed by an earlier point
+    if (split_sliver_crease_edge(c)) continue;
     if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
       ++skipped_guard_;
       continue;
@@ -122,6 +123,22 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   MeshStatus status = run(0, cleanup);
   inserted = insertions_ + protection_refinements_ - start;
   return status;
+}
+
+bool Refinement::split_sliver_crease_edge(CellHandle c) {
+  const int* sharpest = kTetEdges[0];
+  double smallest = 180;
+  for (const auto& e : kTetEdges) {
+    double angle = dihedral_at_edge(position(c->vertex(e[0])), position(c->vertex(e[1])), position(c->vertex(e[2])),
+                                    position(c->vertex(e[3])));
+    if (angle < smallest) smallest = angle, sharpest = e;
+  }
+  int a = c->vertex(sharpest[0])->info().ball, b = c->vertex(sharpest[1])->info().ball;
+  if (a < 0 || b < 0) return false;
+  std::optional<std::pair<int, int>> segment = protection_.segment_between(a, b);
+  if (!segment || !reprotect(protection_.split_segment(segment->first, segment->second))) return false;
+  ++sliver_crease_splits_;
+  return true;
 }
 
 void Refinement::process(const Task& task) {
@@ -290,6 +307,7 @@ void Refinement::add_statistics(Statistics& statistics) const {
   statistics.set("independent_sets", independent_sets_);
   statistics.set("protection_refinements", protection_refinements_);
   statistics.set("crease_edge_repairs", crease_repairs_);
+  statistics.set("sliver_crease_splits", sliver_crease_splits_);
   statistics.set("skipped_min_size_guard", skipped_guard_);
   statistics.set("skipped_protection_guard", skipped_protection_guard_);
   statistics.set("unrefined_facets", facets_left);

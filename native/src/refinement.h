@@ -30,8 +30,10 @@ class Refinement {
   MeshStatus run_independent_set(long& inserted);
   // The fallback of paper 2.6 for the slivers perturbation left: the Steiner point of every mesh
   // cell whose smallest dihedral angle is under `bound` (its orthocenter, or the surface point of
-  // the facet it encroaches), each cell once, then refinement until no element is bad. `inserted`
-  // receives the points (and protection changes) it made.
+  // the facet it encroaches), each cell once, then refinement until no element is bad. A sliver
+  // whose smallest angle sits at a protected crease segment splits that segment instead: the
+  // angles of the tets around the segment sum to the crease's wedge, and a point inserted in the
+  // sliver only adds a tet to them. `inserted` receives the points (and protection changes) it made.
   MeshStatus refine_slivers(double bound, long& inserted);
   // Forget the queues and assess every element again (after vertices moved).
   void reset_queues();
@@ -69,6 +71,9 @@ class Refinement {
   bool insert(const SteinerPoint& steiner, CellHandle source = CellHandle());  // false if hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
+  // Splits the crease segment at which the sliver c has its smallest dihedral angle, if it has it
+  // at one; true if the protection changed.
+  bool split_sliver_crease_edge(CellHandle c);
   // Splits the protection where two consecutive balls are not joined by an edge; true if it did.
   bool repair_crease_edges();
   int count_missing_crease_edges() const;
@@ -91,6 +96,7 @@ class Refinement {
   long skipped_guard_ = 0;
   long skipped_protection_guard_ = 0;
   long crease_repairs_ = 0;
+  long sliver_crease_splits_ = 0;
   long independent_sets_ = 0;
 };
 
