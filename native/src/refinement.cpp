@@ -112,7 +112,7 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   std::sort(slivers.begin(), slivers.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto [id, c] : slivers) {
     if (c->info().id != id) continue;  // destroyed by an earlier point
-    if (split_sliver_crease_edge(c)) continue;
+    if (split_sliver_crease_edge(c, bound)) continue;
     if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
       ++skipped_guard_;
       continue;
@@ -125,7 +125,25 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   return status;
 }
 
-bool Refinement::split_sliver_crease_edge(CellHandle c) {
+// Sum of the dihedral angles at edge (i, j) of c over the mesh cells around it: the domain's wedge
+// there (360 degrees inside the domain).
+double Refinement::wedge_at_edge(CellHandle c, int i, int j) const {
+  const RegularTriangulation& tr = rd_.triangulation();
+  VertexHandle u = c->vertex(i), v = c->vertex(j);
+  double wedge = 0;
+  auto cell = tr.incident_cells(c, i, j), first = cell;
+  do {
+    if (tr.is_infinite(cell) || !is_mesh_cell(cell)) continue;
+    Point others[2];
+    int n = 0;
+    for (int k = 0; k < 4; ++k)
+      if (cell->vertex(k) != u && cell->vertex(k) != v) others[n++] = position(cell->vertex(k));
+    wedge += dihedral_at_edge(position(u), position(v), others[0], others[1]);
+  } while (++cell != first);
+  return wedge;
+}
+
+bool Refinement::split_sliver_crease_edge(CellHandle c, double bound) {
   const int* sharpest = kTetEdges[0];
   double smallest = 180;
   for (const auto& e : kTetEdges) {
@@ -136,7 +154,10 @@ bool Refinement::split_sliver_crease_edge(CellHandle c) {
   int a = c->vertex(sharpest[0])->info().ball, b = c->vertex(sharpest[1])->info().ball;
   if (a < 0 || b < 0) return false;
   std::optional<std::pair<int, int>> segment = protection_.segment_between(a, b);
-  if (!segment || !reprotect(protection_.split_segment(segment->first, segment->second))) return false;
+  // Where the crease's wedge itself is under the bound (the step capacitor's 13.7-degree creases)
+  // no split can lift its tets; it would only spend vertices.
+  if (!segment || wedge_at_edge(c, sharpest[0], sharpest[1]) < bound) return false;
+  if (!reprotect(protection_.split_segment(segment->first, segment->second))) return false;
   ++sliver_crease_splits_;
   return true;
 }

@@ -72,8 +72,9 @@ class Refinement {
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
   // Splits the crease segment at which the sliver c has its smallest dihedral angle, if it has it
-  // at one; true if the protection changed.
-  bool split_sliver_crease_edge(CellHandle c);
+  // at one and the domain's wedge there is at least `bound`; true if the protection changed.
+  bool split_sliver_crease_edge(CellHandle c, double bound);
+  double wedge_at_edge(CellHandle c, int i, int j) const;
   // Splits the protection where two consecutive balls are not joined by an edge; true if it did.
   bool repair_crease_edges();
   int count_missing_crease_edges() const;
