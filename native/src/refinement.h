@@ -31,9 +31,9 @@ class Refinement {
   // The fallback of paper 2.6 for the slivers perturbation left: the Steiner point of every mesh
   // cell whose smallest dihedral angle is under `bound` (its orthocenter, or the surface point of
   // the facet it encroaches), each cell once, then refinement until no element is bad. A sliver
-  // whose smallest angle sits at a protected crease segment splits that segment instead: the
-  // angles of the tets around the segment sum to the crease's wedge, and a point inserted in the
-  // sliver only adds a tet to them. `inserted` receives the points (and protection changes) it made.
+  // whose smallest angle sits at a protected crease segment splits that segment instead (unless
+  // the crease's wedge there is under `bound`): the angles of the tets around the segment sum to
+  // the wedge, and a point inserted in the sliver only adds a tet to them. `inserted` receives the points (and protection changes) it made.
   MeshStatus refine_slivers(double bound, long& inserted);
   // Forget the queues and assess every element again (after vertices moved).
   void reset_queues();
