@@ -82,10 +82,31 @@ bool Refinement::reprotect(const std::vector<int>& changed_balls) {
   }
   for (int b : changed_balls) {
     fresh_.clear();
-    insert_protecting_ball(rd_, protection_, b, fresh_);
+    VertexHandle v = insert_protecting_ball(rd_, protection_, b, fresh_);
     enqueue(fresh_);
+    if (v != VertexHandle()) remove_vertices_inside(v);
   }
   return true;
+}
+
+void Refinement::remove_vertices_inside(VertexHandle ball_vertex) {
+  const RegularTriangulation& tr = rd_.triangulation();
+  const double squared_radius = ball_vertex->point().weight();
+  std::vector<VertexHandle> neighbours, inside;
+  do {
+    neighbours.clear();
+    inside.clear();
+    tr.finite_adjacent_vertices(ball_vertex, std::back_inserter(neighbours));
+    for (VertexHandle v : neighbours)
+      if (v->info().ball < 0 && v->info().dimension != VertexDimension::far &&
+          CGAL::squared_distance(position(v), position(ball_vertex)) < squared_radius)
+        inside.push_back(v);
+    for (VertexHandle v : inside) {
+      fresh_.clear();
+      rd_.remove(v, fresh_);
+      enqueue(fresh_);
+    }
+  } while (!inside.empty());
 }
 
 bool Refinement::apply(const SteinerPoint& steiner, CellHandle source) {

@@ -71,6 +71,10 @@ class Refinement {
   bool insert(const SteinerPoint& steiner, CellHandle source = CellHandle());  // false if hidden or a duplicate
   // Reinserts the balls whose size changed; false if there was nothing to change.
   bool reprotect(const std::vector<int>& changed_balls);
+  // Removes the unweighted vertices a (re)inserted ball covers. The protection assumes none
+  // (protecting_balls.cpp), and the regular triangulation drops such a vertex as hidden at the
+  // next insertion near it, behind the back of everything that holds it.
+  void remove_vertices_inside(VertexHandle ball_vertex);
   // Splits the crease segment at which the sliver c has its smallest dihedral angle, if it has it
   // at one and the domain's wedge there is at least `bound`; true if the protection changed.
   bool split_sliver_crease_edge(CellHandle c, double bound);
