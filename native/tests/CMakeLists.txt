@@ -80,6 +80,18 @@ endfunction()
 fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
 fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
 
+# Slivers at protected crease segments split the segment (Refinement::refine_slivers): the plate
+# with fillets and holes of tests/parts.py (FreeCAD's tessellation) at max-size 1.5 kept 80 tets
+# under 15 degrees (min 3.9) with points inserted in them, and crashed when a split's grown ball
+# covered a vertex (Refinement::remove_vertices_inside).
+add_test(NAME sliver_crease_split_plate
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
+                 --input ${CMAKE_CURRENT_SOURCE_DIR}/data/plate_fillets_hole.mesh
+                 --output ${CMAKE_CURRENT_BINARY_DIR}/sliver_crease_split_plate.out.mesh
+                 --args "--max-size 1.5 --min-size 0.03 --facet-distance 0.15"
+                 --expect-stat "sliver_crease_splits>=1" --expect-stat "min_dihedral>=20")
+set_tests_properties(sliver_crease_split_plate PROPERTIES TIMEOUT 60)
+
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
 function(fcm_library_test target source)
   add_executable(${target} ${source})
