@@ -1,7 +1,5 @@
 #include "refinement.h"
 
-#include <set>
-
 #include <algorithm>
 
 #include "initialization.h"
@@ -84,43 +82,31 @@ bool Refinement::reprotect(const std::vector<int>& changed_balls) {
   }
   for (int b : changed_balls) {
     fresh_.clear();
-    insert_protecting_ball(rd_, protection_, b, fresh_);
+    VertexHandle v = insert_protecting_ball(rd_, protection_, b, fresh_);
     enqueue(fresh_);
+    if (v != VertexHandle()) remove_vertices_inside(v);
   }
-  for (int b : changed_balls) clear_ball(b);
   return true;
 }
 
-// A ball that grew (or a new one) can cover vertices that lay outside the old balls. CGAL deletes
-// those whose power cell empties; the others would stay inside the ball, where no vertex belongs
-// (VertexRelocation refuses such moves), and a later insertion can hide them, deleting a vertex a
-// caller still holds (the relocation undo then rebuilt cells around a deleted vertex: a crash on
-// the plate with a hole at max size 2 once crease segments split under slivers). The covered
-// vertices are found from the ball's vertex outwards, through vertices inside the ball.
-void Refinement::clear_ball(int ball) {
-  const ProtectingBall& b = protection_.balls()[ball];
-  if (b.vertex == VertexHandle()) return;
+void Refinement::remove_vertices_inside(VertexHandle ball_vertex) {
   const RegularTriangulation& tr = rd_.triangulation();
-  const double r2 = b.radius * b.radius;
-  std::vector<VertexHandle> frontier{b.vertex}, covered, adjacent;
-  std::set<VertexHandle> seen{b.vertex};
-  while (!frontier.empty()) {
-    VertexHandle v = frontier.back();
-    frontier.pop_back();
-    adjacent.clear();
-    tr.finite_adjacent_vertices(v, std::back_inserter(adjacent));
-    for (VertexHandle u : adjacent) {
-      if (!seen.insert(u).second || CGAL::squared_distance(position(u), b.center) >= r2) continue;
-      frontier.push_back(u);
-      if (u->info().ball < 0 && u->info().dimension != VertexDimension::far) covered.push_back(u);
+  const double squared_radius = ball_vertex->point().weight();
+  std::vector<VertexHandle> neighbours, inside;
+  do {
+    neighbours.clear();
+    inside.clear();
+    tr.finite_adjacent_vertices(ball_vertex, std::back_inserter(neighbours));
+    for (VertexHandle v : neighbours)
+      if (v->info().ball < 0 && v->info().dimension != VertexDimension::far &&
+          CGAL::squared_distance(position(v), position(ball_vertex)) < squared_radius)
+        inside.push_back(v);
+    for (VertexHandle v : inside) {
+      fresh_.clear();
+      rd_.remove(v, fresh_);
+      enqueue(fresh_);
     }
-  }
-  for (VertexHandle u : covered) {
-    fresh_.clear();
-    rd_.remove(u, fresh_);
-    enqueue(fresh_);
-  }
-  covered_vertices_removed_ += static_cast<long>(covered.size());
+  } while (!inside.empty());
 }
 
 bool Refinement::apply(const SteinerPoint& steiner, CellHandle source) {
@@ -147,6 +133,7 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   std::sort(slivers.begin(), slivers.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto [id, c] : slivers) {
     if (c->info().id != id) continue;  // destroyed by an earlier point
+    if (split_sliver_crease_edge(c, bound)) continue;
     if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
       ++skipped_guard_;
       continue;
@@ -157,6 +144,43 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   MeshStatus status = run(0, cleanup);
   inserted = insertions_ + protection_refinements_ - start;
   return status;
+}
+
+// Sum of the dihedral angles at edge (i, j) of c over the mesh cells around it: the domain's wedge
+// there (360 degrees inside the domain).
+double Refinement::wedge_at_edge(CellHandle c, int i, int j) const {
+  const RegularTriangulation& tr = rd_.triangulation();
+  VertexHandle u = c->vertex(i), v = c->vertex(j);
+  double wedge = 0;
+  auto cell = tr.incident_cells(c, i, j), first = cell;
+  do {
+    if (tr.is_infinite(cell) || !is_mesh_cell(cell)) continue;
+    Point others[2];
+    int n = 0;
+    for (int k = 0; k < 4; ++k)
+      if (cell->vertex(k) != u && cell->vertex(k) != v) others[n++] = position(cell->vertex(k));
+    wedge += dihedral_at_edge(position(u), position(v), others[0], others[1]);
+  } while (++cell != first);
+  return wedge;
+}
+
+bool Refinement::split_sliver_crease_edge(CellHandle c, double bound) {
+  const int* sharpest = kTetEdges[0];
+  double smallest = 180;
+  for (const auto& e : kTetEdges) {
+    double angle = dihedral_at_edge(position(c->vertex(e[0])), position(c->vertex(e[1])), position(c->vertex(e[2])),
+                                    position(c->vertex(e[3])));
+    if (angle < smallest) smallest = angle, sharpest = e;
+  }
+  int a = c->vertex(sharpest[0])->info().ball, b = c->vertex(sharpest[1])->info().ball;
+  if (a < 0 || b < 0) return false;
+  std::optional<std::pair<int, int>> segment = protection_.segment_between(a, b);
+  // Where the crease's wedge itself is under the bound (the step capacitor's 13.7-degree creases)
+  // no split can lift its tets; it would only spend vertices.
+  if (!segment || wedge_at_edge(c, sharpest[0], sharpest[1]) < bound) return false;
+  if (!reprotect(protection_.split_segment(segment->first, segment->second))) return false;
+  ++sliver_crease_splits_;
+  return true;
 }
 
 void Refinement::process(const Task& task) {
@@ -325,7 +349,7 @@ void Refinement::add_statistics(Statistics& statistics) const {
   statistics.set("independent_sets", independent_sets_);
   statistics.set("protection_refinements", protection_refinements_);
   statistics.set("crease_edge_repairs", crease_repairs_);
-  statistics.set("covered_vertices_removed", covered_vertices_removed_);
+  statistics.set("sliver_crease_splits", sliver_crease_splits_);
   statistics.set("skipped_min_size_guard", skipped_guard_);
   statistics.set("skipped_protection_guard", skipped_protection_guard_);
   statistics.set("unrefined_facets", facets_left);

@@ -20,6 +20,9 @@ fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
 fcm_check(mesh_wedge wedge --args "--max-size 2")
 fcm_check(mesh_plate plate --args "--max-size 2")
+# Room between facing creases (protecting_balls.cpp): faces 10 wide at max-size 9 need a vertex
+# between the creases; without room for it the refinement took 465 vertices and 21 s here.
+fcm_check(room_long_box long_box --args "--max-size 9" --expect-stat "vertices<=250" --expect-stat "min_dihedral>=20")
 # Modes (paper's comparison) and the quality the optimisation must reach (issue 3: 20 degrees).
 fcm_check(mode_refine cube --args "--max-size 2 --mode refine" --expect-stat "batches=1" --expect-stat "nodt_moves=0")
 fcm_check(mode_refine_then_optimize cylinder --args "--max-size 2 --mode refine-then-optimize"
@@ -76,6 +79,18 @@ function(fcm_twice name input)
 endfunction()
 fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
 fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
+
+# Slivers at protected crease segments split the segment (Refinement::refine_slivers): the plate
+# with fillets and holes of tests/parts.py (FreeCAD's tessellation) at max-size 1.5 kept 80 tets
+# under 15 degrees (min 3.9) with points inserted in them, and crashed when a split's grown ball
+# covered a vertex (Refinement::remove_vertices_inside).
+add_test(NAME sliver_crease_split_plate
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
+                 --input ${CMAKE_CURRENT_SOURCE_DIR}/data/plate_fillets_hole.mesh
+                 --output ${CMAKE_CURRENT_BINARY_DIR}/sliver_crease_split_plate.out.mesh
+                 --args "--max-size 1.5 --min-size 0.03 --facet-distance 0.15"
+                 --expect-stat "sliver_crease_splits>=1" --expect-stat "min_dihedral>=20")
+set_tests_properties(sliver_crease_split_plate PROPERTIES TIMEOUT 60)
 
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
 function(fcm_library_test target source)
