@@ -69,6 +69,14 @@ fcm_check(bad_negative_count bad_negative_count --args "--max-size 2" --expect-e
 fcm_check(bad_max_size cube --args "--max-size -1" --expect-exit 3 --expect-message "max-size")
 fcm_check(missing_file does_not_exist --args "--max-size 2" --expect-exit 3 --expect-message "cannot open")
 
+# The same on a PSC stored in tests/data (copied from FreeCAD's tessellation of a part).
+function(fcm_check_data name input)
+  add_test(NAME ${name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
+                   --input ${CMAKE_CURRENT_SOURCE_DIR}/data/${input}.mesh --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60)
+endfunction()
+
 # Determinism (same input + options + seed = byte-identical output), default mode, on real parts
 # copied from the FreeCAD tessellation (tests/data). Two runs in one test, compared byte for byte.
 function(fcm_twice name input)
@@ -84,13 +92,13 @@ fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
 # with fillets and holes of tests/parts.py (FreeCAD's tessellation) at max-size 1.5 kept 80 tets
 # under 15 degrees (min 3.9) with points inserted in them, and crashed when a split's grown ball
 # covered a vertex (Refinement::remove_vertices_inside).
-add_test(NAME sliver_crease_split_plate
-         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
-                 --input ${CMAKE_CURRENT_SOURCE_DIR}/data/plate_fillets_hole.mesh
-                 --output ${CMAKE_CURRENT_BINARY_DIR}/sliver_crease_split_plate.out.mesh
-                 --args "--max-size 1.5 --min-size 0.03 --facet-distance 0.15"
-                 --expect-stat "sliver_crease_splits>=1" --expect-stat "min_dihedral>=20")
-set_tests_properties(sliver_crease_split_plate PROPERTIES TIMEOUT 60)
+fcm_check_data(sliver_crease_split_plate plate_fillets_hole --args "--max-size 1.5 --min-size 0.03 --facet-distance 0.15"
+               --expect-stat "sliver_crease_splits>=1" --expect-stat "min_dihedral>=20")
+# Issue 4's 100 x 40 x 3 mm plate with an r = 8 hole (FreeCAD's tessellation) at max-size 2: 321
+# tets under 15 degrees (min 3.24) before the crease splits, then a crash where a ball insertion hid
+# exactly one vertex (RestrictedDelaunay::insert).
+fcm_check_data(plate_hole_sliver_free plate_hole_r8 --args "--max-size 2"
+               --expect-stat "min_dihedral>=20" --expect-stat "tets_dihedral_under_15<=0")
 
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
 function(fcm_library_test target source)
