@@ -20,6 +20,9 @@ fcm_check(mesh_l_prism l_prism --args "--max-size 4")
 fcm_check(mesh_cylinder cylinder --args "--max-size 2")
 fcm_check(mesh_wedge wedge --args "--max-size 2")
 fcm_check(mesh_plate plate --args "--max-size 2")
+# Room between facing creases (protecting_balls.cpp): faces 10 wide at max-size 9 need a vertex
+# between the creases; without room for it the refinement took 465 vertices and 21 s here.
+fcm_check(room_long_box long_box --args "--max-size 9" --expect-stat "vertices<=250" --expect-stat "min_dihedral>=20")
 # Modes (paper's comparison) and the quality the optimisation must reach (issue 3: 20 degrees).
 fcm_check(mode_refine cube --args "--max-size 2 --mode refine" --expect-stat "batches=1" --expect-stat "nodt_moves=0")
 fcm_check(mode_refine_then_optimize cylinder --args "--max-size 2 --mode refine-then-optimize"
@@ -66,6 +69,14 @@ fcm_check(bad_negative_count bad_negative_count --args "--max-size 2" --expect-e
 fcm_check(bad_max_size cube --args "--max-size -1" --expect-exit 3 --expect-message "max-size")
 fcm_check(missing_file does_not_exist --args "--max-size 2" --expect-exit 3 --expect-message "cannot open")
 
+# The same on a PSC stored in tests/data (copied from FreeCAD's tessellation of a part).
+function(fcm_check_data name input)
+  add_test(NAME ${name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_mesh.py --fcm-tet $<TARGET_FILE:fcm-tet>
+                   --input ${CMAKE_CURRENT_SOURCE_DIR}/data/${input}.mesh --output ${CMAKE_CURRENT_BINARY_DIR}/${name}.out.mesh ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60)
+endfunction()
+
 # Determinism (same input + options + seed = byte-identical output), default mode, on real parts
 # copied from the FreeCAD tessellation (tests/data). Two runs in one test, compared byte for byte.
 function(fcm_twice name input)
@@ -76,6 +87,18 @@ function(fcm_twice name input)
 endfunction()
 fcm_twice(deterministic_cylinder cylinder_r3_h10 --max-size 1.5 --seed 3)
 fcm_twice(deterministic_bracket bracket --max-size 8 --seed 1)
+
+# Slivers at protected crease segments split the segment (Refinement::refine_slivers): the plate
+# with fillets and holes of tests/parts.py (FreeCAD's tessellation) at max-size 1.5 kept 80 tets
+# under 15 degrees (min 3.9) with points inserted in them, and crashed when a split's grown ball
+# covered a vertex (Refinement::remove_vertices_inside).
+fcm_check_data(sliver_crease_split_plate plate_fillets_hole --args "--max-size 1.5 --min-size 0.03 --facet-distance 0.15"
+               --expect-stat "sliver_crease_splits>=1" --expect-stat "min_dihedral>=20")
+# Issue 4's 100 x 40 x 3 mm plate with an r = 8 hole (FreeCAD's tessellation) at max-size 2: 321
+# tets under 15 degrees (min 3.24) before the crease splits, then a crash where a ball insertion hid
+# exactly one vertex (RestrictedDelaunay::insert).
+fcm_check_data(plate_hole_sliver_free plate_hole_r8 --args "--max-size 2"
+               --expect-stat "min_dihedral>=20" --expect-stat "tets_dihedral_under_15<=0")
 
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
 function(fcm_library_test target source)
@@ -100,3 +123,8 @@ add_test(NAME surface_grid_cylinder COMMAND fcm_surface_grid_test ${CMAKE_CURREN
 fcm_library_test(fcm_relocation_undo_test relocation_undo_test.cpp)
 add_test(NAME relocation_undo_bracket COMMAND fcm_relocation_undo_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(relocation_undo_bracket PROPERTIES TIMEOUT 120)
+
+# A weighted point hiding one vertex (the count stays) still gives its vertex, info and cells.
+fcm_library_test(fcm_hiding_insert_test hiding_insert_test.cpp)
+add_test(NAME hiding_insert_bracket COMMAND fcm_hiding_insert_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
+set_tests_properties(hiding_insert_bracket PROPERTIES TIMEOUT 120)
