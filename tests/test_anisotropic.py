@@ -102,3 +102,9 @@ def test_a_failed_anisotropic_mesh_says_what_the_mesher_left_undone():
     assert "max_size is not the cause" in hint and "8563 of its 9247 stars stayed inconsistent" in hint
     assert "19 cavities unfilled" in hint and "8207 boundary triangles off the CAD surface" in hint
     assert merge_failure_hint({"vertices": 10.0, "tets": 20.0}) == ""  # fcm-tet's STATS
+    # A closed boundary on the surface (the plate's tet10 at the hole's rim, 1 run of 9): the
+    # elements are too thin for the curvature, and the merge is not to blame.
+    closed = merge_failure_hint({"inconsistent_stars": 660.0, "sites": 1002.0, "cavities_unfilled": 0.0,
+                                 "boundary_triangles_off_surface": 0.0})
+    assert "boundary lies on the CAD faces" in closed and "660 of its 1002 stars" in closed
+    assert "merge" not in closed and "element_order='1st'" in closed

@@ -24,14 +24,20 @@ def anisotropic_call(folder, field, inventory, parameters):
 
 
 def merge_failure_hint(stats):
-    """A sentence saying what fcm-aniso's STATS show went wrong when its mesh fails a check (its
-    stars disagreed, so the merge left the boundary off the CAD surface), or "" for fcm-tet's
-    STATS: the isotropic advice (a smaller max_size) does not apply to the anisotropic mesher."""
+    """A sentence saying what fcm-aniso's STATS show went wrong when its mesh fails a check, or ""
+    for fcm-tet's STATS: the isotropic advice (a smaller max_size) does not apply to the
+    anisotropic mesher. Either its merge left the boundary off the CAD surface (its stars
+    disagreed), or the boundary is on the surface and its elements are too thin there for the
+    curvature of the faces (snapping or curving mid-nodes onto them turns such an element over)."""
     if "inconsistent_stars" not in stats:
         return ""
-    return (f". For this anisotropic mesh max_size is not the cause: {stats['inconsistent_stars']:.0f} "
-            f"of its {stats.get('sites', 0):.0f} stars stayed inconsistent, "
-            f"{stats.get('cavities_unfilled', 0):.0f} cavities unfilled and "
-            f"{stats.get('boundary_triangles_off_surface', 0):.0f} boundary triangles off the CAD surface "
+    stars = f"{stats['inconsistent_stars']:.0f} of its {stats.get('sites', 0):.0f} stars stayed inconsistent"
+    unfilled, off_surface = stats.get("cavities_unfilled", 0), stats.get("boundary_triangles_off_surface", 0)
+    if unfilled == 0 and off_surface == 0:
+        return (f". For this anisotropic mesh max_size is not the cause: its boundary lies on the CAD faces "
+                f"({stars}), but its elements there are too thin across those faces for their curvature; "
+                f"relax the metric (a larger relative_error or min_size) or use element_order='1st'")
+    return (f". For this anisotropic mesh max_size is not the cause: {stars}, "
+            f"{unfilled:.0f} cavities unfilled and {off_surface:.0f} boundary triangles off the CAD surface "
             f"(its merge does not yet follow a part's faces under a strongly graded metric); relax the "
             f"metric (a larger relative_error or a smaller gradation) or use the interleaved mesher")
