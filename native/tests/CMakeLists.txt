@@ -97,7 +97,7 @@ fcm_check_data(sliver_crease_split_plate plate_fillets_hole --args "--max-size 1
 # Issue 4's 100 x 40 x 3 mm plate with an r = 8 hole (FreeCAD's tessellation) at max-size 2: 321
 # tets under 15 degrees (min 3.24) before the crease splits, then a crash where a ball insertion hid
 # exactly one vertex (RestrictedDelaunay::insert).
-fcm_check_data(plate_hole_sliver_free plate_hole_r8 --args "--max-size 2"
+fcm_check_data(plate_hole_sliver_free plate_hole --args "--max-size 2"
                --expect-stat "min_dihedral>=20" --expect-stat "tets_dihedral_under_15<=0")
 
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
