@@ -3,7 +3,7 @@ computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anis
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
     /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,5,4,3,2.5,2] [--reference 1.5] [--adapt 8]
-        [--error 0.1,0.05] [--seeds 0] [--cycles 1] [--out bench/aniso/results]
+        [--error 0.1,0.05] [--seeds 0] [--cycles 2] [--out bench/aniso/results]
         [--reference-from FILE.json]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
@@ -19,10 +19,12 @@ An adaptation starts from the isotropic mesh at `--adapt` and its metric's sizes
 away from the hole the stress is uniform and the adapted mesh is as coarse as that start, so
 `--adapt` must be coarser than the isotropic meshes it is to beat (at 4, the adapted mesh could
 never have half the nodes of the isotropic mesh at 4). Each error runs once per `--seeds` seed,
-which shows how often the anisotropic mesher meshes the part.
+which shows how often the anisotropic mesher meshes the part. An adaptation is compared by its
+last cycle's mesh; it counts as meshed when every cycle meshed.
 """
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -44,6 +46,8 @@ from freecad_mesher.app.fem_compat import set_quantity  # noqa: E402
 LENGTH, WIDTH, THICKNESS, HOLE_RADIUS = 100.0, 40.0, 3.0, 8.0
 TENSION_MPA = 100.0
 NEAR_HOLE_MM = 1.0
+# CalculiX's files, kept for inspection; one folder per run so that concurrent runs do not mix.
+SCRATCH = f"/tmp/plate_adapt_{os.getpid()}"
 
 
 def plate_document():
@@ -109,7 +113,7 @@ def isotropic_run(size):
     started = time.monotonic()
     mesh = freecad_mesher.make_mesh(doc, plate, max_size=size, analysis=analysis)
     meshed = time.monotonic()
-    result = run_static_analysis(analysis, f"/tmp/plate_adapt_iso_{size:g}")
+    result = run_static_analysis(analysis, f"{SCRATCH}/iso_{size:g}")
     entry = row("isotropic", size, mesh, result, meshed - started, time.monotonic() - meshed)
     FreeCAD.closeDocument(doc.Name)
     return entry
@@ -122,11 +126,12 @@ def adapted_runs(size, relative_error, seed, cycles):
     doc, analysis, plate = plate_document()
     try:
         steps = adapt_to_result(doc, analysis, plate, size, cycles=cycles, relative_error=relative_error,
-                                seed=seed, working_dir=f"/tmp/plate_adapt_{size:g}_{relative_error:g}_{seed}")
+                                seed=seed, working_dir=f"{SCRATCH}/adapt_{size:g}_{relative_error:g}_{seed}")
         entries = [row(f"{name}, cycle {i}", size, step.mesh, step.result, step.mesh_seconds, step.solve_seconds)
                    for i, step in enumerate(steps) if i > 0]
+        entries[-1]["last_cycle"] = True
     except Exception as error:  # noqa: BLE001  (a failed adaptation is a result of this benchmark)
-        entries = [{"mesh": name, "size": size, "failed": str(error)}]
+        entries = [{"mesh": name, "size": size, "failed": str(error), "last_cycle": True}]
     FreeCAD.closeDocument(doc.Name)
     return entries
 
@@ -146,7 +151,8 @@ def main():
                         help="start and largest size of the adaptation (mm); 0: none")
     parser.add_argument("--error", default="0.1,0.05", help="relative interpolation errors, one adaptation each")
     parser.add_argument("--seeds", default="0", help="mesher seeds, one adaptation each per error")
-    parser.add_argument("--cycles", type=int, default=1)
+    parser.add_argument("--cycles", type=int, default=2,
+                        help="anisotropic remeshings per adaptation, each from the last result")
     parser.add_argument("--out", default=str(HERE / "results"))
     arguments = parser.parse_args()
 
@@ -208,8 +214,8 @@ def _table(rows, reference):
 
 def _summary(rows):
     """How many adaptations meshed, and how many of those met the target (at most half the nodes
-    of the isotropic mesh as accurate)."""
-    adapted = [entry for entry in rows if entry["mesh"].startswith("anisotropic")]
+    of the isotropic mesh as accurate), each by its last cycle."""
+    adapted = [entry for entry in rows if entry.get("last_cycle")]
     meshed = [entry for entry in adapted if "failed" not in entry]
     halved = [entry for entry in meshed if entry["isotropic_match"] is None
               or entry["nodes"] <= 0.5 * entry["isotropic_match"]["nodes"]]

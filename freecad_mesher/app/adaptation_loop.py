@@ -32,13 +32,19 @@ class AdaptationStep:
     solve_seconds: float
 
 
-def adapt_to_result(doc, analysis, part_obj, max_size, cycles=1, relative_error=DEFAULT_RELATIVE_ERROR,
+def adapt_to_result(doc, analysis, part_obj, max_size, cycles=2, relative_error=DEFAULT_RELATIVE_ERROR,
                     field=DEFAULT_RESULT_FIELD, gradation=DEFAULT_GRADATION, element_order="2nd", working_dir=None,
                     progress=None, **criteria):
     """Mesh `part_obj` with the interleaved mesher at `max_size` and solve `analysis`; then, `cycles`
     times, mesh it anisotropically with the metric of the last result's `field` (sizes in
     [min_size, max_size], interpolation error `relative_error` times the field's peak) and solve
     again. Returns the AdaptationStep of every solve, the isotropic one first.
+
+    Two cycles by default: the first metric comes from the coarse isotropic result, which
+    underestimates the field's curvature where it varies fastest; the second from the adapted
+    result (issue 4's plate with a hole from max_size 8, relative errors 0.07 and 0.04, seeds
+    0-2: peak errors -0.50 to +1.55 % after one cycle at about 5.2k nodes, -0.10 to +0.27 %
+    after two at about 7.3k).
 
     `criteria` go to both meshings (min_size, seed, max_tets, ...); `working_dir` keeps CalculiX's
     files (a temporary folder by default). A failed meshing or solve raises, and the steps done so
