@@ -21,6 +21,7 @@ add_executable(fcm-aniso
   src/merged_mesh.cpp
   src/cavity_fill.cpp
   src/cavity_front.cpp
+  src/cell_overlap.cpp
   src/metric_smoothing.cpp
   src/metric_flips.cpp
   src/metric_collapse.cpp

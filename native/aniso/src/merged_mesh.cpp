@@ -1,6 +1,7 @@
 #include "merged_mesh.h"
 
 #include "cavity_fill.h"
+#include "cell_overlap.h"
 #include "metric_optimization.h"
 
 #include <algorithm>
@@ -24,10 +25,19 @@ int side_of(const StarSet& stars, const Face& f, int apex) {
   return v > 0 ? 1 : -1;
 }
 
+Corners corners_of(const StarSet& stars, const TetKey& k) {
+  return {stars.site(k[0]).point, stars.site(k[1]).point, stars.site(k[2]).point, stars.site(k[3]).point};
+}
+
 // The consistent cells, then (when inconsistencies are left) the inconsistent cells held by most
-// stars first, each taken only if every face stays shared by at most two cells on opposite sides.
+// stars first, each taken only if every face stays shared by at most two cells on opposite sides
+// and it overlaps no accepted cell in volume: cells of stars that disagree can fold over cells
+// they share no face with, and the cavity between them then has no fill (the beam of the
+// result-metric test at error 0.02).
 std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& statistics) {
   std::vector<TetKey> cells = stars.consistent_cells();
+  CellGrid accepted(stars.domain().box_min(), stars.domain().box_max(), cells.size());
+  for (const TetKey& k : cells) accepted.add(corners_of(stars, k));
   std::map<Face, std::vector<int>> sides;  // face -> sides of the accepted cells on it
   auto faces_of = [](const TetKey& k) {
     return std::array<std::pair<Face, int>, 4>{{{{k[1], k[2], k[3]}, k[0]}, {{k[0], k[2], k[3]}, k[1]},
@@ -38,7 +48,7 @@ std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& stati
   auto candidates = stars.inconsistent_cells();
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
-  long repaired = 0;
+  long repaired = 0, overlapping = 0;
   for (const auto& [k, owners] : candidates) {
     bool fits = true;
     for (const auto& [face, apex] : faces_of(k)) {
@@ -47,12 +57,19 @@ std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& stati
       if (it->second.size() >= 2 || it->second[0] == side_of(stars, face, apex)) fits = false;
     }
     if (!fits) continue;
+    Corners corners = corners_of(stars, k);
+    if (accepted.overlaps(corners)) {
+      ++overlapping;
+      continue;
+    }
     for (const auto& [face, apex] : faces_of(k)) sides[face].push_back(side_of(stars, face, apex));
     cells.push_back(k);
+    accepted.add(corners);
     ++repaired;
   }
   statistics.set("inconsistent_cells", double(candidates.size()));
   statistics.set("inconsistent_cells_merged", double(repaired));
+  statistics.set("inconsistent_cells_overlapping", double(overlapping));
   return cells;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Output (paper section 4.3): once the stars are consistent, the cells held by all four of their
 // vertices' stars form the mesh. Inconsistent cells left by the guards of refinement.h (counted
-// in STATS) are merged greedily where they fit face to face, most-held first; the cavities still
+// in STATS) are merged greedily where they fit face to face and overlap no accepted cell
+// (cell_overlap.h; STATS inconsistent_cells_overlapping), most-held first; the cavities still
 // open after that are filled (cavity_fill.h). Boundary triangles (faces of one merged cell) are
 // restricted boundary facets and take the patch their dual crosses (counted in STATS when not:
 // boundary_triangles_not_restricted, and when a vertex is off that patch:

@@ -66,7 +66,29 @@ aniso_check_file(aniso_plate_result_metric_closed ${CMAKE_SOURCE_DIR}/tests/data
                  --allow-inconsistent-stars
                  --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_surface=0"
                  --expect-stat "boundary_triangles_off_patch=0")
+# The same plate at relative error 0.03 (seed 1): stars of different metrics left caps at the hole,
+# cells with three faces on the bore spanning its two rims (their tet10 turned over when curved
+# onto it); the merge peels them (a cap also fails check_aniso.py).
+aniso_check_file(aniso_plate_result_metric_no_caps ${CMAKE_SOURCE_DIR}/tests/data/plate_hole.mesh
+                 --args "--metric-sol ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.mesh ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.sol --seed 1"
+                 --allow-inconsistent-stars
+                 --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_patch=0")
+# The 20 x 5 x 5 beam of tests/test_anisotropic_result_metric.py under its result metric at
+# relative error 0.02 (seed 1): inconsistent cells that fit face to face folded over accepted
+# ones, and the cavity between them (44 of 500 mm3) had no fill; the merge now refuses cells
+# that overlap accepted ones in volume.
+aniso_check_file(aniso_beam_result_metric_closed ${CMAKE_SOURCE_DIR}/tests/data/beam.mesh
+                 --args "--metric-sol ${CMAKE_SOURCE_DIR}/tests/data/beam_result_metric_002.mesh ${CMAKE_SOURCE_DIR}/tests/data/beam_result_metric_002.sol --seed 1"
+                 --allow-inconsistent-stars
+                 --expect-stat "cavities_unfilled=0" --expect-stat "inconsistent_cells_overlapping>=1")
 # Bad metrics are parameter errors (exit 3) naming what is wrong.
 aniso_check(aniso_metric_not_spd cube --args "--metric 1,2,0,1,0,1" --expect-exit 3 --expect-message "not positive definite")
 aniso_check(aniso_metric_count cube --args "--metric 1,0,0,1" --expect-exit 3 --expect-message "6 numbers")
 aniso_check(aniso_two_metrics cube --args "--metric 1,0,0,1,0,1 --metric-sol a.mesh a.sol" --expect-exit 3 --expect-message "exactly one")
+
+# The exact overlap test of the merge (cell_overlap.h).
+add_executable(aniso_cell_overlap_test cell_overlap_test.cpp ../src/cell_overlap.cpp)
+target_include_directories(aniso_cell_overlap_test PRIVATE ../src)
+target_link_libraries(aniso_cell_overlap_test PRIVATE CGAL::CGAL Eigen3::Eigen)
+target_compile_definitions(aniso_cell_overlap_test PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+add_test(NAME aniso_cell_overlap COMMAND aniso_cell_overlap_test)
