@@ -373,6 +373,66 @@ long remove_detached_surface_cells(const StarSet& stars, std::vector<TetKey>& ce
   return removed;
 }
 
+// Caps: cells with three or four faces on the boundary, all on one patch that holds their four
+// vertices. Such a cell covers a vertex's whole umbrella on that patch and holds only the sliver
+// between a chord and the patch (none at all on a plane); curving its mid-nodes onto a curved
+// patch turns it over, and with its six edges on the boundary no free mid-node can untangle it
+// (issue 4's plate, error 0.03 seed 1: four caps spanning the hole's two rims). Taken out while
+// their other face lies on the surface (it becomes the boundary there), repeatedly since a cap
+// glued to another leaves it detached, unless a corner would go with it; all kept when that
+// leaves more surface edges unmatched. Returns how many were taken out.
+long peel_surface_caps(const StarSet& stars, std::vector<TetKey>& cells) {
+  const Domain& domain = stars.domain();
+  Incidence faces = incidence_of(cells);
+  std::unordered_map<int, int> cells_at_vertex;
+  for (const TetKey& k : cells)
+    for (int v : k) ++cells_at_vertex[v];
+  auto patch_of = [&](const Face& f) {
+    Vec3 centroid = (stars.site(f[0]).point + stars.site(f[1]).point + stars.site(f[2]).point) / 3.0;
+    return domain.nearest_on_patches(centroid).feature;
+  };
+  auto is_cap = [&](const TetKey& k) {
+    int boundary_faces = 0, patch = -1;
+    for (const auto& [face, apex] : faces_of(k)) {
+      if (!on_surface(stars, face[0], face[1], face[2])) return false;
+      if (faces.at(face).size() != 1) continue;
+      int p = patch_of(face);
+      if (boundary_faces++ > 0 && p != patch) return false;
+      patch = p;
+    }
+    if (boundary_faces < 3) return false;
+    for (int v : k) {
+      const Site& site = stars.site(v);
+      if (!domain.feature_on_patch(site.kind, site.feature, patch)) return false;
+      if (site.kind == SiteKind::corner && cells_at_vertex[v] == 1) return false;
+    }
+    return true;
+  };
+  std::unordered_set<TetKey, IdArrayHash> peeled;
+  for (bool again = true; again;) {
+    again = false;
+    for (const TetKey& k : cells) {
+      if (peeled.count(k) || !is_cap(k)) continue;
+      peeled.insert(k);
+      again = true;
+      for (const auto& [face, apex] : faces_of(k)) {
+        auto& apexes = faces[face];
+        apexes.erase(std::find(apexes.begin(), apexes.end(), apex));
+        if (apexes.empty()) faces.erase(face);
+      }
+      for (int v : k) --cells_at_vertex[v];
+    }
+  }
+  if (peeled.empty()) return 0;
+  std::vector<TetKey> kept;
+  for (const TetKey& k : cells)
+    if (!peeled.count(k)) kept.push_back(k);
+  if (mismatched_surface_faces(stars, incidence_of(kept)).size() > mismatched_surface_faces(stars, incidence_of(cells)).size())
+    return 0;
+  cells = std::move(kept);
+  return long(peeled.size());
+}
+
 // Cells of quality under kFillQuality with two faces on the boundary whose two other faces lie on
 // the surface too (flat cells on a curved patch or across a crease): taking one out moves the
 // boundary onto those two faces. Not when the edge they share is on the boundary already (the
@@ -457,6 +517,7 @@ void fill_cavities(const StarSet& stars, std::vector<TetKey>& cells, fcm::Statis
       counts.removed += third.removed;
     }
   }
+  statistics.set("surface_caps_peeled", double(peel_surface_caps(stars, cells)));
   statistics.set("detached_surface_cells_removed", double(remove_detached_surface_cells(stars, cells)));
   statistics.set("boundary_slivers_peeled", double(peel_boundary_slivers(stars, cells)));
   statistics.set("hole_faces_before_fill", double(counts.holes_before));

@@ -11,9 +11,10 @@
 // A second pass takes out the cells of surface faces whose edges are not shared by exactly two
 // surface faces (one piece of surface triangulated two ways) and fills again, kept when better
 // (STATS surface_faces_mismatched). A third pass refills the cells of quality under 0.2 the same
-// way, kept when the worst cell improves and nothing opens or leaves the surface. Last, cells
-// under 0.2 with two boundary faces whose two other faces lie on the surface are taken out (STATS
-// boundary_slivers_peeled).
+// way, kept when the worst cell improves and nothing opens or leaves the surface. Last, caps
+// (cells with three or four boundary faces on one patch that holds all their vertices) are taken
+// out (STATS surface_caps_peeled), and cells under 0.2 with two boundary faces whose two other
+// faces lie on the surface (STATS boundary_slivers_peeled).
 #include <vector>
 
 #include "cavity_front.h"

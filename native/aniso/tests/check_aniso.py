@@ -77,6 +77,14 @@ def main():
                 edges[e] = edges.get(e, 0) + 1
         if any(edges.get((b, a_), 0) != 1 for (a_, b) in edges):
             failures.append("the boundary is not closed and consistently oriented")
+        # A cap (three or four faces on boundary triangles of one patch) holds only the sliver
+        # under a chord of that patch, and its tet10 turns over when curved onto it.
+        patch_of_triangle = {tuple(sorted(t)): row[3] for t, row in zip(triangles, out["Triangles"])}
+        for t in tets:
+            patches = [patch_of_triangle.get(tuple(sorted(t[:i] + t[i + 1:]))) for i in range(4)]
+            on_boundary = [p for p in patches if p is not None]
+            if len(on_boundary) >= 3 and len(set(on_boundary)) == 1:
+                failures.append(f"tetrahedron {t} is a cap on patch {on_boundary[0]}")
         psc_points, psc = read_medit(a.input)
         expected = surface_volume(psc_points, psc["Triangles"])
         volume = sum(det(*(points[v] for v in t)) for t in tets) / 6.0
