@@ -1,6 +1,8 @@
 #include "cell_overlap.h"
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Interval_nt.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,53 +11,73 @@ namespace aniso {
 
 namespace {
 
-using Exact = CGAL::Exact_predicates_exact_constructions_kernel;
-using Point = Exact::Point_3;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;  // exact predicates on doubles
+using Point = Kernel::Point_3;
 
 constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
-std::array<Point, 4> exact(const Corners& c) {
-  std::array<Point, 4> p;
-  for (int i = 0; i < 4; ++i) p[std::size_t(i)] = Point(c[std::size_t(i)].x(), c[std::size_t(i)].y(), c[std::size_t(i)].z());
-  return p;
+template <typename NT>
+NT determinant(const Vec3& u0, const Vec3& u1, const Vec3& v0, const Vec3& v1, const Vec3& w0, const Vec3& w1) {
+  NT u[3], v[3], w[3];
+  for (int i = 0; i < 3; ++i) u[i] = NT(u1(i)) - NT(u0(i)), v[i] = NT(v1(i)) - NT(v0(i)), w[i] = NT(w1(i)) - NT(w0(i));
+  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
 }
 
-// Whether the plane (p, q, r) has all of a on one closed side and all of b on the other.
-bool separates(const Point& p, const Point& q, const Point& r, const std::array<Point, 4>& a,
-               const std::array<Point, 4>& b) {
-  bool a_negative = true, a_positive = true, b_negative = true, b_positive = true;
-  for (const Point& x : a) {
-    auto side = CGAL::orientation(p, q, r, x);
-    a_negative = a_negative && side != CGAL::POSITIVE;
-    a_positive = a_positive && side != CGAL::NEGATIVE;
+// Sign of det(x - p, q - p, s - r): the side of x of the plane through the line pq parallel to
+// rs (zero for every x when they are parallel). Interval arithmetic, exact when that is unsure.
+CGAL::Sign side_of_edge_plane(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s, const Vec3& x) {
+  if (x == p || x == q) return CGAL::ZERO;  // shared vertices: the filter cannot certify a zero
+  {
+    CGAL::Protect_FPU_rounding<true> protect;
+    auto sign = CGAL::sign(determinant<CGAL::Interval_nt<false>>(p, x, p, q, r, s));
+    if (CGAL::is_certain(sign)) return CGAL::get_certain(sign);
   }
-  if (!a_negative && !a_positive) return false;
-  for (const Point& x : b) {
-    auto side = CGAL::orientation(p, q, r, x);
-    b_negative = b_negative && side != CGAL::POSITIVE;
-    b_positive = b_positive && side != CGAL::NEGATIVE;
-  }
-  return (a_negative && b_positive) || (a_positive && b_negative);
+  return CGAL::sign(determinant<CGAL::Exact_rational>(p, x, p, q, r, s));
+}
+
+// Whether the signs put all of a on one closed side and all of b on the other (a plane through
+// no interior point of either: not every sign zero, which only a degenerate plane gives).
+bool separating(const std::array<CGAL::Sign, 4>& a, const std::array<CGAL::Sign, 4>& b) {
+  auto all = [](const std::array<CGAL::Sign, 4>& signs, CGAL::Sign excluded) {
+    return std::none_of(signs.begin(), signs.end(), [&](CGAL::Sign s) { return s == excluded; });
+  };
+  bool any_nonzero = std::any_of(a.begin(), a.end(), [](CGAL::Sign s) { return s != CGAL::ZERO; }) ||
+                     std::any_of(b.begin(), b.end(), [](CGAL::Sign s) { return s != CGAL::ZERO; });
+  return any_nonzero && ((all(a, CGAL::POSITIVE) && all(b, CGAL::NEGATIVE)) ||
+                         (all(a, CGAL::NEGATIVE) && all(b, CGAL::POSITIVE)));
 }
 
 }  // namespace
 
-bool interiors_overlap(const Corners& corners_a, const Corners& corners_b) {
-  auto a = exact(corners_a), b = exact(corners_b);
+bool interiors_overlap(const Corners& a, const Corners& b) {
+  std::array<Point, 4> pa, pb;
+  for (std::size_t i = 0; i < 4; ++i) {
+    pa[i] = Point(a[i].x(), a[i].y(), a[i].z());
+    pb[i] = Point(b[i].x(), b[i].y(), b[i].z());
+  }
   // A flat cell has no interior.
-  if (CGAL::orientation(a[0], a[1], a[2], a[3]) == CGAL::COPLANAR ||
-      CGAL::orientation(b[0], b[1], b[2], b[3]) == CGAL::COPLANAR)
+  if (CGAL::orientation(pa[0], pa[1], pa[2], pa[3]) == CGAL::COPLANAR ||
+      CGAL::orientation(pb[0], pb[1], pb[2], pb[3]) == CGAL::COPLANAR)
     return false;
-  for (const auto* t : {&a, &b})
-    for (const auto& f : kFaces)
-      if (separates((*t)[std::size_t(f[0])], (*t)[std::size_t(f[1])], (*t)[std::size_t(f[2])], a, b)) return false;
+  std::array<CGAL::Sign, 4> side_a, side_b;
+  for (const auto* t : {&pa, &pb})
+    for (const auto& f : kFaces) {
+      const Point &p = (*t)[std::size_t(f[0])], &q = (*t)[std::size_t(f[1])], &r = (*t)[std::size_t(f[2])];
+      // A vertex of the face is on its plane; the exact fallback would be taken to say so.
+      auto side = [&](const Point& x) { return x == p || x == q || x == r ? CGAL::ZERO : CGAL::orientation(p, q, r, x); };
+      for (std::size_t i = 0; i < 4; ++i) side_a[i] = side(pa[i]), side_b[i] = side(pb[i]);
+      if (separating(side_a, side_b)) return false;
+    }
   for (const auto& e : kEdges)
     for (const auto& g : kEdges) {
-      const Point &p = a[std::size_t(e[0])], &q = a[std::size_t(e[1])];
-      Point r = p + (b[std::size_t(g[1])] - b[std::size_t(g[0])]);  // the plane through pq parallel to g
-      if (CGAL::collinear(p, q, r)) continue;
-      if (separates(p, q, r, a, b)) return false;
+      const Vec3 &p = a[std::size_t(e[0])], &q = a[std::size_t(e[1])];
+      const Vec3 &r = b[std::size_t(g[0])], &s = b[std::size_t(g[1])];
+      for (std::size_t i = 0; i < 4; ++i) {
+        side_a[i] = side_of_edge_plane(p, q, r, s, a[i]);
+        side_b[i] = side_of_edge_plane(p, q, r, s, b[i]);
+      }
+      if (separating(side_a, side_b)) return false;
     }
   return true;
 }
