@@ -116,23 +116,31 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
     const auto& f = entry.second;
     int ids[3] = {site_of[std::size_t(f[0])], site_of[std::size_t(f[1])], site_of[std::size_t(f[2])]};
     // A boundary triangle is a restricted boundary facet and takes the patch its dual crosses;
-    // one that is not (left by the merge of inconsistent stars) takes the nearest patch.
+    // one that is not (left by the merge of inconsistent stars) takes the nearest patch. Either
+    // gives way to a patch holding all three vertices when it does not: next to a crease, the
+    // dual of a triangle on one patch can cross the other (issue 4's plate, error 0.03 seed 1: a
+    // triangle on the bottom face took the side face, and curving onto it turned its tet10 over).
     FaceKey key = make_face_key(ids[0], ids[1], ids[2]);
-    int patch;
+    Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
+    std::vector<int> patches;  // candidates, the preferred first
     if (const auto* owners = stars.facet_owners(key)) {
-      patch = stars.restricted_facet(owners->front(), key)->patch;
+      patches.push_back(stars.restricted_facet(owners->front(), key)->patch);
     } else {
       ++not_restricted;
-      Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
-      patch = domain.nearest_on_patches(centroid).feature;
     }
+    patches.push_back(domain.nearest_on_patches(centroid).feature);
+    for (int id : ids)
+      if (stars.site(id).kind == SiteKind::patch) patches.push_back(stars.site(id).feature);
+    auto holds_vertices = [&](int patch) {
+      return std::all_of(std::begin(ids), std::end(ids), [&](int id) {
+        return domain.feature_on_patch(stars.site(id).kind, stars.site(id).feature, patch);
+      });
+    };
+    auto holding = std::find_if(patches.begin(), patches.end(), holds_vertices);
+    int patch = holding != patches.end() ? *holding : patches.front();
+    if (holding == patches.end()) ++off_patch;
     // The cavity fill's test, relative to the triangle's size: a chord of a curved patch is on it.
     if (!on_surface(stars, ids[0], ids[1], ids[2])) ++off_surface;
-    for (int id : ids)
-      if (!domain.feature_on_patch(stars.site(id).kind, stars.site(id).feature, patch)) {
-        ++off_patch;
-        break;
-      }
     mesh.triangles.insert(mesh.triangles.end(), {f[0], f[1], f[2]});
     mesh.triangle_refs.push_back(patch);
     for (int i = 0; i < 3; ++i) {

@@ -5,8 +5,8 @@
 // (cell_overlap.h; STATS inconsistent_cells_overlapping), most-held first; the cavities still
 // open after that are filled (cavity_fill.h). Boundary triangles (faces of one merged cell) are
 // restricted boundary facets and take the patch their dual crosses (counted in STATS when not:
-// boundary_triangles_not_restricted, and when a vertex is off that patch:
-// boundary_triangles_off_patch); boundary edges between two patches whose ends lie on creases take the
+// boundary_triangles_not_restricted), or a patch holding their three vertices when that one does
+// not (counted when none does: boundary_triangles_off_patch); boundary edges between two patches whose ends lie on creases take the
 // nearest crease's id; corners keep their B-rep vertex. Measures follow DESIGN.md section 7.
 #include "fcm/medit_mesh.h"
 #include "fcm/mesher.h"

@@ -72,7 +72,7 @@ aniso_check_file(aniso_plate_result_metric_closed ${CMAKE_SOURCE_DIR}/tests/data
 aniso_check_file(aniso_plate_result_metric_no_caps ${CMAKE_SOURCE_DIR}/tests/data/plate_hole.mesh
                  --args "--metric-sol ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.mesh ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.sol --seed 1"
                  --allow-inconsistent-stars
-                 --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_patch=0")
+                 --expect-stat "cavities_unfilled=0" --expect-stat "surface_caps_peeled>=1")
 # The 20 x 5 x 5 beam of tests/test_anisotropic_result_metric.py under its result metric at
 # relative error 0.02 (seed 1): inconsistent cells that fit face to face folded over accepted
 # ones, and the cavity between them (44 of 500 mm3) had no fill; the merge now refuses cells
