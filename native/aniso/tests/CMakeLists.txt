@@ -67,12 +67,15 @@ aniso_check_file(aniso_plate_result_metric_closed ${CMAKE_SOURCE_DIR}/tests/data
                  --expect-stat "cavities_unfilled=0" --expect-stat "boundary_triangles_off_surface=0"
                  --expect-stat "boundary_triangles_off_patch=0")
 # The same plate at relative error 0.03 (seed 1): stars of different metrics left caps at the hole,
-# cells with three faces on the bore spanning its two rims (their tet10 turned over when curved
-# onto it); the merge peels them (a cap also fails check_aniso.py).
+# cells with three faces on the bore spanning its two rims, and a triangle on the bottom face took
+# the side face its dual crossed next to their crease (the tet10 of both turned over when curved);
+# the merge peels the caps (a cap also fails check_aniso.py) and gives each triangle a patch
+# holding its vertices.
 aniso_check_file(aniso_plate_result_metric_no_caps ${CMAKE_SOURCE_DIR}/tests/data/plate_hole.mesh
                  --args "--metric-sol ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.mesh ${CMAKE_SOURCE_DIR}/tests/data/plate_hole_result_metric_003.sol --seed 1"
                  --allow-inconsistent-stars
-                 --expect-stat "cavities_unfilled=0" --expect-stat "surface_caps_peeled>=1")
+                 --expect-stat "cavities_unfilled=0" --expect-stat "surface_caps_peeled>=1"
+                 --expect-stat "boundary_triangles_off_patch=0")
 # The 20 x 5 x 5 beam of tests/test_anisotropic_result_metric.py under its result metric at
 # relative error 0.02 (seed 1): inconsistent cells that fit face to face folded over accepted
 # ones, and the cavity between them (44 of 500 mm3) had no fill; the merge now refuses cells
