@@ -39,13 +39,13 @@ CGAL::Sign side_of_edge_plane(const Vec3& p, const Vec3& q, const Vec3& r, const
 // Whether the signs put all of a on one closed side and all of b on the other (a plane through
 // no interior point of either: not every sign zero, which only a degenerate plane gives).
 bool separating(const std::array<CGAL::Sign, 4>& a, const std::array<CGAL::Sign, 4>& b) {
-  auto all = [](const std::array<CGAL::Sign, 4>& signs, CGAL::Sign excluded) {
-    return std::none_of(signs.begin(), signs.end(), [&](CGAL::Sign s) { return s == excluded; });
+  auto none_is = [](const std::array<CGAL::Sign, 4>& signs, CGAL::Sign sign) {
+    return std::none_of(signs.begin(), signs.end(), [&](CGAL::Sign s) { return s == sign; });
   };
-  bool any_nonzero = std::any_of(a.begin(), a.end(), [](CGAL::Sign s) { return s != CGAL::ZERO; }) ||
-                     std::any_of(b.begin(), b.end(), [](CGAL::Sign s) { return s != CGAL::ZERO; });
-  return any_nonzero && ((all(a, CGAL::POSITIVE) && all(b, CGAL::NEGATIVE)) ||
-                         (all(a, CGAL::NEGATIVE) && all(b, CGAL::POSITIVE)));
+  bool any_nonzero = !none_is(a, CGAL::POSITIVE) || !none_is(a, CGAL::NEGATIVE) ||
+                     !none_is(b, CGAL::POSITIVE) || !none_is(b, CGAL::NEGATIVE);
+  return any_nonzero && ((none_is(a, CGAL::POSITIVE) && none_is(b, CGAL::NEGATIVE)) ||
+                         (none_is(a, CGAL::NEGATIVE) && none_is(b, CGAL::POSITIVE)));
 }
 
 }  // namespace
