@@ -1,6 +1,7 @@
 #include "merged_mesh.h"
 
 #include "cavity_fill.h"
+#include "cell_overlap.h"
 #include "metric_optimization.h"
 
 #include <algorithm>
@@ -24,10 +25,19 @@ int side_of(const StarSet& stars, const Face& f, int apex) {
   return v > 0 ? 1 : -1;
 }
 
+Corners corners_of(const StarSet& stars, const TetKey& k) {
+  return {stars.site(k[0]).point, stars.site(k[1]).point, stars.site(k[2]).point, stars.site(k[3]).point};
+}
+
 // The consistent cells, then (when inconsistencies are left) the inconsistent cells held by most
-// stars first, each taken only if every face stays shared by at most two cells on opposite sides.
+// stars first, each taken only if every face stays shared by at most two cells on opposite sides
+// and it overlaps no accepted cell in volume: cells of stars that disagree can fold over cells
+// they share no face with, and the cavity between them then has no fill (the beam of the
+// result-metric test at error 0.02).
 std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& statistics) {
   std::vector<TetKey> cells = stars.consistent_cells();
+  CellGrid accepted(stars.domain().box_min(), stars.domain().box_max(), cells.size());
+  for (const TetKey& k : cells) accepted.add(corners_of(stars, k));
   std::map<Face, std::vector<int>> sides;  // face -> sides of the accepted cells on it
   auto faces_of = [](const TetKey& k) {
     return std::array<std::pair<Face, int>, 4>{{{{k[1], k[2], k[3]}, k[0]}, {{k[0], k[2], k[3]}, k[1]},
@@ -38,7 +48,7 @@ std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& stati
   auto candidates = stars.inconsistent_cells();
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
-  long repaired = 0;
+  long repaired = 0, overlapping = 0;
   for (const auto& [k, owners] : candidates) {
     bool fits = true;
     for (const auto& [face, apex] : faces_of(k)) {
@@ -47,12 +57,19 @@ std::vector<TetKey> cells_to_output(const StarSet& stars, fcm::Statistics& stati
       if (it->second.size() >= 2 || it->second[0] == side_of(stars, face, apex)) fits = false;
     }
     if (!fits) continue;
+    Corners corners = corners_of(stars, k);
+    if (accepted.overlaps(corners)) {
+      ++overlapping;
+      continue;
+    }
     for (const auto& [face, apex] : faces_of(k)) sides[face].push_back(side_of(stars, face, apex));
     cells.push_back(k);
+    accepted.add(corners);
     ++repaired;
   }
   statistics.set("inconsistent_cells", double(candidates.size()));
   statistics.set("inconsistent_cells_merged", double(repaired));
+  statistics.set("inconsistent_cells_overlapping", double(overlapping));
   return cells;
 }
 
@@ -99,23 +116,31 @@ fcm::MeditMesh merged_mesh(const StarSet& stars, fcm::Statistics& statistics) {
     const auto& f = entry.second;
     int ids[3] = {site_of[std::size_t(f[0])], site_of[std::size_t(f[1])], site_of[std::size_t(f[2])]};
     // A boundary triangle is a restricted boundary facet and takes the patch its dual crosses;
-    // one that is not (left by the merge of inconsistent stars) takes the nearest patch.
+    // one that is not (left by the merge of inconsistent stars) takes the nearest patch. Either
+    // gives way to a patch holding all three vertices when it does not: next to a crease, the
+    // dual of a triangle on one patch can cross the other (issue 4's plate, error 0.03 seed 1: a
+    // triangle on the bottom face took the side face, and curving onto it turned its tet10 over).
     FaceKey key = make_face_key(ids[0], ids[1], ids[2]);
-    int patch;
+    Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
+    std::vector<int> patches;  // candidates, the preferred first
     if (const auto* owners = stars.facet_owners(key)) {
-      patch = stars.restricted_facet(owners->front(), key)->patch;
+      patches.push_back(stars.restricted_facet(owners->front(), key)->patch);
     } else {
       ++not_restricted;
-      Vec3 centroid = (point_of(mesh, f[0]) + point_of(mesh, f[1]) + point_of(mesh, f[2])) / 3.0;
-      patch = domain.nearest_on_patches(centroid).feature;
     }
+    patches.push_back(domain.nearest_on_patches(centroid).feature);
+    for (int id : ids)
+      if (stars.site(id).kind == SiteKind::patch) patches.push_back(stars.site(id).feature);
+    auto holds_vertices = [&](int patch) {
+      return std::all_of(std::begin(ids), std::end(ids), [&](int id) {
+        return domain.feature_on_patch(stars.site(id).kind, stars.site(id).feature, patch);
+      });
+    };
+    auto holding = std::find_if(patches.begin(), patches.end(), holds_vertices);
+    int patch = holding != patches.end() ? *holding : patches.front();
+    if (holding == patches.end()) ++off_patch;
     // The cavity fill's test, relative to the triangle's size: a chord of a curved patch is on it.
     if (!on_surface(stars, ids[0], ids[1], ids[2])) ++off_surface;
-    for (int id : ids)
-      if (!domain.feature_on_patch(stars.site(id).kind, stars.site(id).feature, patch)) {
-        ++off_patch;
-        break;
-      }
     mesh.triangles.insert(mesh.triangles.end(), {f[0], f[1], f[2]});
     mesh.triangle_refs.push_back(patch);
     for (int i = 0; i < 3; ++i) {
