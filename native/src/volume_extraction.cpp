@@ -5,6 +5,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "flips.h"
+
 namespace fcm {
 namespace {
 
@@ -107,6 +109,10 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
       out.edge_refs.push_back(chain.crease_id);
     }
 
+  // Flips on the sorted records, so that they never depend on memory order; the new tets are
+  // appended, hence the second sort.
+  sort_records<4>(out.tetrahedra, out.tetrahedron_refs);
+  statistics.set("flips", static_cast<double>(improve_by_flips(out)));
   sort_records<4>(out.tetrahedra, out.tetrahedron_refs);
   sort_records<3>(out.triangles, out.triangle_refs);
   sort_records<2>(out.edges, out.edge_refs);

@@ -128,3 +128,7 @@ set_tests_properties(relocation_undo_bracket PROPERTIES TIMEOUT 120)
 fcm_library_test(fcm_hiding_insert_test hiding_insert_test.cpp)
 add_test(NAME hiding_insert_bracket COMMAND fcm_hiding_insert_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(hiding_insert_bracket PROPERTIES TIMEOUT 120)
+
+# 3-2 flips of the output mesh: taken when they improve it, never across a subdomain or a boundary.
+fcm_library_test(fcm_flips_test flips_test.cpp)
+add_test(NAME flips_bipyramid COMMAND fcm_flips_test)
