@@ -3,7 +3,7 @@ beam, clamped at one end, a face load at the other), tet10, solved by CalculiX 2
 and on Gmsh's at several sizes, so that the errors compare at equal node counts.
 
     /usr/bin/python3 bench/cantilever.py [--ours 1000,950,900,880,850] [--gmsh 750,650,600,550,500,450]
-        [--out bench/results]
+        [--ours-region 1300,1200,1100,1000] [--region-ratio 0.4] [--out bench/results]
 
 The error is the maximum displacement against the converged 88.43 mm (DESIGN.md 4). Gmsh (PyPI
 gmsh from bench/.venv, `bash bench/setup.sh`) meshes the same box from OCC with MeshSizeMax h,
@@ -11,6 +11,12 @@ its default Delaunay and optimisation, order 2 with straight edges; its mesh ent
 as a plain FemMesh object, and the analysis' constraints find their nodes geometrically as they
 do for FreeCAD's own Gmsh mesher. Gmsh's error at our node count is interpolated linearly between
 its two nearest runs.
+
+"ours+region" runs (--ours-region) add what a FEM user would: a mesh region of region-ratio x h on
+the faces of the analysis' fixed constraint (the clamped end). The error of these coarse meshes is
+made at the clamp, where the fixed face meets the free ones (a stress singularity): tets with a
+face on the clamp have 6 of their 10 nodes fixed, and the volume of that first layer decides the
+error more than the node count does (README.md, Results).
 """
 import argparse
 import json
@@ -57,12 +63,20 @@ def gmsh_femmesh(h, work):
     return Fem.read(str(unv))
 
 
-def solve(mesher, h, work):
+def fixed_face_sizes(doc, size):
+    """Local sizes (mesh regions) of `size` on every face of the analysis' fixed constraints."""
+    return [("Face", int(name[len("Face"):]), size)
+            for constraint in doc.Analysis.Group if constraint.isDerivedFrom("Fem::ConstraintFixed")
+            for _, names in constraint.References for name in names if name.startswith("Face")]
+
+
+def solve(mesher, h, work, region_ratio=None):
     doc = ccx_cantilever_faceload.setup()
     try:
-        if mesher == "ours":
+        if mesher.startswith("ours"):
+            regions = fixed_face_sizes(doc, region_ratio * h) if region_ratio else []
             femmesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=h, element_order="2nd",
-                                               analysis=doc.Analysis).FemMesh
+                                               analysis=doc.Analysis, local_sizes=regions).FemMesh
         else:
             for shipped in [o for o in doc.Analysis.Group if o.isDerivedFrom("Fem::FemMeshObject")]:
                 doc.removeObject(shipped.Name)
@@ -88,15 +102,16 @@ def interpolated_error(runs, nodes):
     return None
 
 
-def report(runs):
-    ours = sorted((r for r in runs if r["mesher"] == "ours"), key=lambda r: r["nodes"])
+def report(runs, region_ratio):
+    ours = sorted((r for r in runs if r["mesher"].startswith("ours")), key=lambda r: (r["mesher"], r["nodes"]))
     gmsh = sorted((r for r in runs if r["mesher"] == "gmsh"), key=lambda r: r["nodes"])
     lines = ["# ccx_cantilever_faceload: max displacement error against 88.43 mm, tet10, CalculiX 2.20", "",
              "Reproduce: `/usr/bin/python3 bench/cantilever.py` (needs `bash bench/setup.sh` for Gmsh).", "",
+             f"ours+region: ours with a mesh region of {region_ratio:g} h on the faces of the fixed constraint.", "",
              "| mesher | h (mm) | nodes | tet10 | max displacement (mm) | error | Gmsh's error at these nodes |",
              "|---|---|---|---|---|---|---|"]
     for r in ours + gmsh:
-        at = interpolated_error(gmsh, r["nodes"]) if r["mesher"] == "ours" else None
+        at = interpolated_error(gmsh, r["nodes"]) if r["mesher"] != "gmsh" else None
         lines.append(f"| {r['mesher']} | {r['h']:g} | {r['nodes']} | {r['tets']} | {r['max_displacement_mm']:.3f} "
                      f"| {r['error_percent']:+.3f} % | {'' if at is None else f'{at:+.3f} %'} |")
     return "\n".join(lines) + "\n"
@@ -106,19 +121,22 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--ours", default="1000,950,900,880,850")
     parser.add_argument("--gmsh", default="750,650,600,550,500,450")
+    parser.add_argument("--ours-region", default="1300,1200,1100,1000")
+    parser.add_argument("--region-ratio", type=float, default=0.4)
     parser.add_argument("--out", default=str(HERE / "results"))
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     runs = []
     with tempfile.TemporaryDirectory(prefix="cantilever-") as work:
-        for mesher, sizes in (("ours", args.ours), ("gmsh", args.gmsh)):
+        for mesher, sizes, ratio in (("ours", args.ours, None), ("ours+region", args.ours_region, args.region_ratio),
+                                     ("gmsh", args.gmsh, None)):
             for h in (float(s) for s in sizes.split(",") if s):
-                runs.append(solve(mesher, h, Path(work)))
+                runs.append(solve(mesher, h, Path(work), ratio))
                 print(json.dumps(runs[-1]), flush=True)
     (out / "cantilever.json").write_text(json.dumps(runs, indent=1) + "\n")
-    (out / "cantilever.md").write_text(report(runs))
-    print(report(runs))
+    (out / "cantilever.md").write_text(report(runs, args.region_ratio))
+    print(report(runs, args.region_ratio))
 
 
 if __name__ == "__main__":
