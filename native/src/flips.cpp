@@ -16,7 +16,7 @@ namespace {
 
 using Tet = std::array<int, 4>;
 
-// The edge key of psc.h (two 32-bit vertex indices) and the triangle key built on it.
+// A triangle by its sorted vertices; the hash reuses psc.h's edge key.
 struct TriangleKey {
   std::array<int, 3> v;
   explicit TriangleKey(int a, int b, int c) : v{a, b, c} { std::sort(v.begin(), v.end()); }
@@ -30,10 +30,10 @@ struct TriangleKeyHash {
 
 class Flipper {
  public:
-  explicit Flipper(MeditMesh& mesh) : mesh_(mesh) {
+  Flipper(MeditMesh& mesh, const std::function<bool(int)>& patch_is_curved) : mesh_(mesh) {
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
       const int* f = &mesh.triangles[3 * t];
-      fixed_triangles_.insert(TriangleKey(f[0], f[1], f[2]));
+      fixed_triangles_.emplace(TriangleKey(f[0], f[1], f[2]), patch_is_curved(mesh.triangle_refs[t]));
       for (int k = 0; k < 3; ++k) fixed_edges_.insert(edge_key(f[k], f[(k + 1) % 3]));
     }
     for (std::size_t t = 0; t < mesh.tetrahedron_count(); ++t) {
@@ -47,7 +47,7 @@ class Flipper {
     for (const auto& [edge, around] : tets_of_edge_)
       if (around.size() == 3) work.push_back(edge);
     std::sort(work.begin(), work.end());  // the hash order must not decide the result
-    long flips = 0;
+    long flips = 0;  // each flip removes a tet, so the loop ends
     while (!work.empty()) {
       EdgeKey edge = work.front();
       work.pop_front();
@@ -75,10 +75,17 @@ class Flipper {
     return std::min(std::sin(smallest * M_PI / 180), std::sin(largest * M_PI / 180));
   }
 
-  int boundary_triangles(const Tet& t) const {
-    int count = 0;
-    for (int k = 0; k < 4; ++k) count += fixed_triangles_.count(TriangleKey(t[(k + 1) % 4], t[(k + 2) % 4], t[(k + 3) % 4]));
-    return count;
+  // Two boundary triangles, one of them curved: its tet10 mid-nodes would all move onto the CAD.
+  bool is_cap(const Tet& t) const {
+    int boundary = 0;
+    bool curved = false;
+    for (int k = 0; k < 4; ++k) {
+      auto it = fixed_triangles_.find(TriangleKey(t[(k + 1) % 4], t[(k + 2) % 4], t[(k + 3) % 4]));
+      if (it == fixed_triangles_.end()) continue;
+      ++boundary;
+      curved = curved || it->second;
+    }
+    return boundary >= 2 && curved;
   }
 
   void add(const Tet& t, int ref) {
@@ -121,7 +128,7 @@ class Flipper {
     double before = HUGE_VAL;
     for (int id : removed) before = std::min(before, quality(tets_[id]));
     if (std::min(quality(upper), quality(lower)) <= before * (1 + 1e-9)) return false;
-    if (boundary_triangles(upper) > 1 || boundary_triangles(lower) > 1) return false;
+    if (is_cap(upper) || is_cap(lower)) return false;
     for (int id : removed) remove(id);
     add(upper, ref);
     add(lower, ref);
@@ -139,7 +146,7 @@ class Flipper {
   }
 
   MeditMesh& mesh_;
-  std::unordered_set<TriangleKey, TriangleKeyHash> fixed_triangles_;
+  std::unordered_map<TriangleKey, bool, TriangleKeyHash> fixed_triangles_;  // boundary and interface: curved?
   std::unordered_set<EdgeKey> fixed_edges_;
   std::vector<Tet> tets_;
   std::vector<int> refs_;
@@ -149,6 +156,8 @@ class Flipper {
 
 }  // namespace
 
-long improve_by_flips(MeditMesh& mesh) { return Flipper(mesh).run(); }
+long improve_by_flips(MeditMesh& mesh, const std::function<bool(int)>& patch_is_curved) {
+  return Flipper(mesh, patch_is_curved).run();
+}
 
 }  // namespace fcm

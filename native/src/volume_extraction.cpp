@@ -112,7 +112,8 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   // Flips on the sorted records, so that they never depend on memory order; the new tets are
   // appended, hence the second sort.
   sort_records<4>(out.tetrahedra, out.tetrahedron_refs);
-  statistics.set("flips", static_cast<double>(improve_by_flips(out)));
+  auto curved = [&](int patch) { return rd.domain().patch_is_curved(patch); };
+  statistics.set("flips", static_cast<double>(improve_by_flips(out, curved)));
   sort_records<4>(out.tetrahedra, out.tetrahedron_refs);
   sort_records<3>(out.triangles, out.triangle_refs);
   sort_records<2>(out.edges, out.edge_refs);

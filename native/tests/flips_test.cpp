@@ -1,7 +1,7 @@
 // 3-2 flips (flips.h) on three tetrahedra around the axis ab of a triangular bipyramid whose
 // apexes are `height` above and below its equilateral ring: tall, the three needles become two
 // better tetrahedra; flat, they stay; a different subdomain, a triangle on ab or two boundary
-// triangles on one new tetrahedron forbid the flip. The bipyramid stands for a piece of a larger
+// triangles on one new tetrahedron forbid the flip if one is curved. The bipyramid stands for a piece of a larger
 // mesh: only the triangles a case adds are boundary.
 // Usage: fcm_flips_test
 #include <cmath>
@@ -15,6 +15,8 @@
 namespace {
 
 int failures = 0;
+const auto flat = [](int) { return false; };
+const auto curved = [](int) { return true; };
 void check(bool ok, const char* what) {
   if (!ok) {
     std::printf("FAILED: %s\n", what);
@@ -54,7 +56,7 @@ int main() {
   double before = 0;
   for (std::size_t t = 0; t < tall.tetrahedron_count(); ++t) before += volume(tall, t);
   check(before > 0, "the test's tetrahedra are positively oriented");
-  check(fcm::improve_by_flips(tall) == 1, "the tall bipyramid flips once");
+  check(fcm::improve_by_flips(tall, flat) == 1, "the tall bipyramid flips once");
   check(tall.tetrahedron_count() == 2, "two tetrahedra are left");
   double after = 0;
   bool positive = true;
@@ -72,22 +74,26 @@ int main() {
     boundary_kept = boundary_kept && faces.count({tall.triangles[3 * t], tall.triangles[3 * t + 1], tall.triangles[3 * t + 2]});
   check(boundary_kept, "every boundary triangle is a face of a tetrahedron");
 
-  fcm::MeditMesh flat = bipyramid(0.3);
-  check(fcm::improve_by_flips(flat) == 0 && flat.tetrahedron_count() == 3, "the flat bipyramid does not flip");
+  fcm::MeditMesh flat_pyramid = bipyramid(0.3);
+  check(fcm::improve_by_flips(flat_pyramid, flat) == 0 && flat_pyramid.tetrahedron_count() == 3, "the flat bipyramid does not flip");
 
   fcm::MeditMesh two_solids = bipyramid(1.5);
   two_solids.tetrahedron_refs[0] = 2;
-  check(fcm::improve_by_flips(two_solids) == 0, "tetrahedra of different subdomains do not flip");
+  check(fcm::improve_by_flips(two_solids, flat) == 0, "tetrahedra of different subdomains do not flip");
 
   fcm::MeditMesh interface = bipyramid(1.5);
   interface.triangles.insert(interface.triangles.end(), {0, 1, 2});
   interface.triangle_refs.push_back(7);
-  check(fcm::improve_by_flips(interface) == 0, "an edge of a boundary or interface triangle is kept");
+  check(fcm::improve_by_flips(interface, flat) == 0, "an edge of a boundary or interface triangle is kept");
 
   fcm::MeditMesh cap = bipyramid(1.5);
   cap.triangles = {0, 3, 2, 0, 4, 3};  // both would bound the new tetrahedron below the ring
   cap.triangle_refs = {1, 1};
-  check(fcm::improve_by_flips(cap) == 0, "no new tetrahedron gets two boundary triangles");
+  check(fcm::improve_by_flips(cap, curved) == 0, "no new tetrahedron gets two triangles of a curved boundary");
+  fcm::MeditMesh corner = bipyramid(1.5);
+  corner.triangles = cap.triangles;
+  corner.triangle_refs = cap.triangle_refs;
+  check(fcm::improve_by_flips(corner, flat) == 1, "two flat boundary triangles on one new tetrahedron are fine");
 
   std::printf("%s\n", failures ? "flips test FAILED" : "flips test passed");
   return failures ? 1 : 0;
