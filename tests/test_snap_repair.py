@@ -1,6 +1,7 @@
-"""app/snap_repair.py on a real part: snapping the boundary of the torus (R 20, r 5, max_size 3.2)
-onto the CAD pushes a few tets under the native mesher's worst angle (20.023 -> 19.981 at
-d3cd702; the first assert checks that this still happens, since a mesher change moves it); the
+"""app/snap_repair.py on a real part: snapping the boundary of the torus (R 20, r 5, max_size 2.9)
+onto the CAD pushes a few tets under the native mesher's worst angle (20.019 -> 19.902 since the
+output flips; at 3.2, used before them, it no longer does: the first assert checks that this still
+happens, since a mesher change moves it); the
 repair moves interior vertices only and gives that angle back."""
 import numpy as np
 import Part
@@ -15,7 +16,7 @@ from freecad_mesher.core.quality import dihedral_angles
 
 def test_snapping_costs_no_dihedral_angle_after_the_repair(tmp_path):
     shape = Part.makeTorus(20, 5)
-    volume_mesh = mesh_shape(shape, MeshParameters(max_size=3.2, element_order="1st"), work_dir=str(tmp_path))
+    volume_mesh = mesh_shape(shape, MeshParameters(max_size=2.9, element_order="1st"), work_dir=str(tmp_path))
     native = read_mesh(str(tmp_path / "output.mesh"))
     native_worst = dihedral_angles(native.vertices, native.tetrahedra).min()
     location = locate_boundary_vertices(native)
