@@ -117,10 +117,14 @@ void CellGrid::add(const Corners& cell) {
 
 bool CellGrid::overlaps(const Corners& cell) const {
   CGAL::Bbox_3 box = box_of(cell);
+  // A neighbour spanning several of the cell's buckets is listed in each: test it once.
+  std::vector<std::size_t> nearby;
   for (std::size_t bucket : buckets_of(box))
     for (std::size_t other : buckets_[bucket])
-      if (CGAL::do_overlap(box, boxes_[other]) && interiors_overlap(cell, cells_[other])) return true;
-  return false;
+      if (CGAL::do_overlap(box, boxes_[other])) nearby.push_back(other);
+  std::sort(nearby.begin(), nearby.end());
+  nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
+  return std::any_of(nearby.begin(), nearby.end(), [&](std::size_t other) { return interiors_overlap(cell, cells_[other]); });
 }
 
 }  // namespace aniso
