@@ -3,23 +3,32 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
 
 namespace fcm {
 namespace {
 
 constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {1, 3}, {2, 3}};
 
+struct TriangleHash {
+  std::size_t operator()(const std::array<int, 3>& f) const {
+    std::uint64_t h = std::uint32_t(f[0]);
+    h = h * 0x9E3779B97F4A7C15ull ^ std::uint32_t(f[1]);
+    h = h * 0x9E3779B97F4A7C15ull ^ std::uint32_t(f[2]);
+    return std::size_t(h ^ (h >> 29));
+  }
+};
+
 Point point_of(const MeditMesh& mesh, int v) {
   const double* x = &mesh.points[3 * v];
   return Point(x[0], x[1], x[2]);
 }
 
-// Smallest Jacobian determinant of a tet10 (corners p, mid-nodes m in kEdges order) over the
-// corners, edge midpoints, face centres, centroid and 4 Gauss points, divided by the straight
-// element's determinant (1 when nothing is curved).
-double min_jacobian_ratio(const std::array<Point, 4>& p, const std::array<Point, 6>& m) {
-  static const double g[4][3] = {{-1, -1, -1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+// Barycentric sample points of the Jacobian check: the corners, face centres, 4 Gauss points,
+// edge midpoints and centroid.
+std::vector<std::array<double, 4>> jacobian_samples() {
   std::vector<std::array<double, 4>> samples;
   for (int i = 0; i < 4; ++i) {
     std::array<double, 4> l{0, 0, 0, 0};
@@ -38,6 +47,14 @@ double min_jacobian_ratio(const std::array<Point, 4>& p, const std::array<Point,
     samples.push_back(l);
   }
   samples.push_back({0.25, 0.25, 0.25, 0.25});
+  return samples;
+}
+
+// Smallest Jacobian determinant of a tet10 (corners p, mid-nodes m in kEdges order) over the
+// samples, divided by the straight element's determinant (1 when nothing is curved).
+double min_jacobian_ratio(const std::array<Point, 4>& p, const std::array<Point, 6>& m) {
+  static const double g[4][3] = {{-1, -1, -1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  static const std::vector<std::array<double, 4>> samples = jacobian_samples();
   double straight = CGAL::determinant(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
   double worst = HUGE_VAL;
   for (const auto& l : samples) {
@@ -74,19 +91,22 @@ double facet_angle(const Point& a, const Point& b, const Point& c, const Point& 
 }  // namespace
 
 void add_second_order_statistics(const MeditMesh& mesh, const AabbDomain& domain, Statistics& statistics) {
-  using Key = std::pair<int, int>;
-  auto key = [](int a, int b) { return Key(std::min(a, b), std::max(a, b)); };
-  std::map<Key, Point> curved_mid;
+  auto key = [](int a, int b) {
+    return (std::uint64_t(std::uint32_t(std::min(a, b))) << 32) | std::uint32_t(std::max(a, b));
+  };
+  // The mid-nodes that curving moves: those of crease edges and of edges on curved patches (on a
+  // plane the projection is the midpoint). A tet with none keeps a constant Jacobian.
+  std::unordered_map<std::uint64_t, Point> curved_mid;
   for (std::size_t e = 0; e < mesh.edge_count(); ++e) {
     int a = mesh.edges[2 * e], b = mesh.edges[2 * e + 1];
     Point mid = CGAL::midpoint(point_of(mesh, a), point_of(mesh, b));
     curved_mid.emplace(key(a, b), domain.closest_point_on_crease(mid, mesh.edge_refs[e]));
   }
-  std::map<std::array<int, 3>, int> boundary_patch;
+  std::unordered_map<std::array<int, 3>, int, TriangleHash> boundary_patch;
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     std::array<int, 3> f = {mesh.triangles[3 * t], mesh.triangles[3 * t + 1], mesh.triangles[3 * t + 2]};
     int patch = mesh.triangle_refs[t];
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3 && domain.patch_is_curved(patch); ++k) {
       int a = f[k], b = f[(k + 1) % 3];
       if (curved_mid.count(key(a, b))) continue;
       Point mid = CGAL::midpoint(point_of(mesh, a), point_of(mesh, b));
@@ -102,11 +122,13 @@ void add_second_order_statistics(const MeditMesh& mesh, const AabbDomain& domain
     std::array<Point, 4> p;
     for (int k = 0; k < 4; ++k) v[k] = mesh.tetrahedra[4 * t + k], p[k] = point_of(mesh, v[k]);
     std::array<Point, 6> m;
+    bool curved = false;
     for (int k = 0; k < 6; ++k) {
       auto it = curved_mid.find(key(v[kEdges[k][0]], v[kEdges[k][1]]));
+      curved |= it != curved_mid.end();
       m[k] = it != curved_mid.end() ? it->second : CGAL::midpoint(p[kEdges[k][0]], p[kEdges[k][1]]);
     }
-    double ratio = min_jacobian_ratio(p, m);
+    double ratio = curved ? min_jacobian_ratio(p, m) : 1.0;
     worst = std::min(worst, ratio);
     inverted += ratio <= 0;
     // Boundary faces of this tet: face opposite k.
