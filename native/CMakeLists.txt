@@ -23,6 +23,7 @@ add_library(fcm_mesher STATIC
   src/restricted_delaunay.cpp
   src/initialization.cpp
   src/criteria.cpp
+  src/background_sizes.cpp
   src/steiner_points.cpp
   src/independent_set.cpp
   src/refinement.cpp

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "background_sizes.h"
 #include "fcm/input_error.h"
 
 namespace fcm {
@@ -58,7 +59,8 @@ std::vector<LocalSize> read_local_sizes(const std::string& path) {
   return regions;
 }
 
-SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions) : max_size_(max_size) {
+SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions, const SizeSamples& field)
+    : max_size_(max_size) {
   // Requested sizes per entity, validated against what the PSC has.
   std::set<int> corner_refs;
   for (int c : psc.corners) corner_refs.insert(psc.point_refs[c]);
@@ -108,7 +110,14 @@ SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSiz
   }
   for (const auto* sizes : {&by_subdomain_, &by_patch_, &by_crease_, &by_corner_})
     for (double size : *sizes) smallest_ = std::min(smallest_, size);
+  if (!field.empty()) {
+    background_ = std::make_shared<const BackgroundSizes>(field);
+    field_smallest_ = background_->smallest();
+    smallest_ = std::min(smallest_, field_smallest_);
+  }
 }
+
+double SizeField::at(const Point& x) const { return background_ ? background_->at(x) : HUGE_VAL; }
 
 Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
   const FacetInfo& facet = c->info().facets[i];
@@ -125,7 +134,7 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
   for (VertexHandle vh : v) topology_ok = topology_ok && rd.vertex_on_patch(vh, facet.patch);
   if (!topology_ok) {
     result.defect = Defect::topology;
-  } else if (longest2 > CGAL::square(criteria.sizes.facet(facet.patch))) {
+  } else if (criteria.sizes.exceeded(longest2, criteria.sizes.facet(facet.patch), CGAL::centroid(p[0], p[1], p[2]))) {
     result.defect = Defect::size;
   } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * result.shortest_edge)) {
     // Radius of the surface Delaunay ball, not of the triangle: it is the distance at which the
@@ -196,7 +205,10 @@ Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, C
   double volume6 = std::abs(CGAL::determinant(position(c->vertex(1)) - position(c->vertex(0)),
                                               position(c->vertex(2)) - position(c->vertex(0)),
                                               position(c->vertex(3)) - position(c->vertex(0))));
-  if (info.has_far_vertex || longest2 > CGAL::square(criteria.sizes.cell(info.subdomain)))
+  // The field at the centroid: the circumcenter of a flat cell may lie far outside it.
+  const Point centroid = CGAL::centroid(position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)),
+                                        position(c->vertex(3)));
+  if (info.has_far_vertex || criteria.sizes.exceeded(longest2, criteria.sizes.cell(info.subdomain), centroid))
     result.defect = Defect::size;
   else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
     result.defect = Defect::shape;

@@ -1,5 +1,6 @@
 #pragma once
 // Bad-element tests of paper 2.2 / 2.4.1 for restricted facets and restricted cells.
+#include <memory>
 #include <vector>
 
 #include "fcm/mesher.h"
@@ -9,27 +10,44 @@
 
 namespace fcm {
 
+class BackgroundSizes;
+
 // The maximum edge length on every feature, from max_size and the mesh regions. A size reaches
 // down the dimensions: a solid's size bounds its cells, the facets of its patches, their creases
 // and corners; a face's bounds its facets, creases and corners; an edge's its crease and ends.
+// The background field (--size-field), if any, bounds every element further at its location:
+// the local size is min(the entity's size, at(x)).
 class SizeField {
  public:
   SizeField() = default;
   // Throws InputError(parameter) for a region naming an entity the PSC does not have.
-  SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions);
+  SizeField(const Psc& psc, double max_size, const std::vector<LocalSize>& regions, const SizeSamples& field = {});
 
   double cell(int subdomain) const { return lookup(by_subdomain_, subdomain); }
   double facet(int patch) const { return lookup(by_patch_, patch); }
   double crease(int crease_id) const { return lookup(by_crease_, crease_id); }
   double corner(int psc_vertex) const { return lookup(by_corner_, psc_vertex); }
+  // Smallest size anywhere, the background field's included.
   double smallest() const { return smallest_; }
+
+  // The background field at x; infinite without one.
+  double at(const Point& x) const;
+  const BackgroundSizes* background() const { return background_.get(); }
+  // Whether an element whose longest edge has squared length `longest2` exceeds
+  // min(entity_size, at(x)). The field is only queried when its smallest size cannot decide, so
+  // without a field this is the plain entity test.
+  bool exceeded(double longest2, double entity_size, const Point& x) const {
+    if (longest2 > entity_size * entity_size) return true;
+    return background_ && longest2 > field_smallest_ * field_smallest_ && longest2 > CGAL::square(at(x));
+  }
 
  private:
   double lookup(const std::vector<double>& sizes, int index) const {
     return index >= 0 && static_cast<std::size_t>(index) < sizes.size() ? sizes[index] : max_size_;
   }
-  double max_size_ = HUGE_VAL, smallest_ = HUGE_VAL;
+  double max_size_ = HUGE_VAL, smallest_ = HUGE_VAL, field_smallest_ = HUGE_VAL;
   std::vector<double> by_subdomain_, by_patch_, by_crease_, by_corner_;
+  std::shared_ptr<const BackgroundSizes> background_;  // shared by the copies in Criteria
 };
 
 struct Criteria {

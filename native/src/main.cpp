@@ -20,6 +20,7 @@ const char* kUsage =
     "               [--nodt-iterations N]\n"
     "               [--sliver-bound DEG] [--perturbation-tries N] [--lock-interval MIN,MAX]\n"
     "               [--local-sizes FILE]   (lines 'Solid|Face|Edge|Vertex INDEX SIZE')\n"
+    "               [--size-field BACKGROUND.mesh SIZES.sol]   (a size per background vertex)\n"
     "       fcm-tet --validate INPUT.mesh\n"
     "       fcm-tet --version\n";
 
@@ -79,6 +80,9 @@ CommandLine parse(int argc, char** argv) {
       cl.parameters.lock_max_dihedral = parse_number(arg, text.substr(comma + 1).c_str());
     } else if (arg == "--local-sizes") {
       cl.parameters.local_sizes = fcm::read_local_sizes(value());
+    } else if (arg == "--size-field") {
+      const std::string background = value();  // two values, taken in order
+      cl.parameters.size_field = fcm::read_size_field(background, value());
     } else if (arg == "--help" || arg == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(kSuccess);

@@ -29,6 +29,12 @@ class Tokenizer {
     return text_.substr(begin, pos_ - begin);
   }
 
+  // True once only blanks and comments are left.
+  bool exhausted() {
+    skip_blanks_and_comments();
+    return pos_ >= text_.size();
+  }
+
   long long next_integer(const char* what) {
     std::string token = next();
     if (token.empty()) fail(std::string("file ends while reading ") + what);
@@ -39,13 +45,13 @@ class Tokenizer {
     return value;
   }
 
-  double next_real(const char* what) {
+  double next_real(const std::string& what) {
     std::string token = next();
-    if (token.empty()) fail(std::string("file ends while reading ") + what);
+    if (token.empty()) fail("file ends while reading " + what);
     char* end = nullptr;
     double value = std::strtod(token.c_str(), &end);
-    if (*end != '\0') fail(std::string("expected a number for ") + what + ", got '" + token + "'");
-    if (!std::isfinite(value)) fail(std::string("non-finite value '") + token + "' for " + what);
+    if (*end != '\0') fail("expected a number for " + what + ", got '" + token + "'");
+    if (!std::isfinite(value)) fail("non-finite value '" + token + "' for " + what);
     return value;
   }
 
@@ -133,15 +139,17 @@ void check_indices(const Tokenizer& in, const std::vector<int>& indices, std::si
               " but the file has " + std::to_string(vertex_count) + " vertices");
 }
 
-}  // namespace
-
-MeditMesh read_medit(const std::string& path) {
+std::string read_whole_file(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(InputErrorKind::file, "cannot open '" + path + "'");
   std::stringstream buffer;
   buffer << file.rdbuf();
-  return parse_medit(buffer.str(), path);
+  return buffer.str();
 }
+
+}  // namespace
+
+MeditMesh read_medit(const std::string& path) { return parse_medit(read_whole_file(path), path); }
 
 MeditMesh parse_medit(const std::string& text, const std::string& source_name) {
   Tokenizer in(text, source_name);
@@ -192,6 +200,47 @@ MeditMesh parse_medit(const std::string& text, const std::string& source_name) {
   check_indices(in, mesh.tetrahedra, n, "Tetrahedra");
   check_indices(in, mesh.corners, n, "Corners");
   return mesh;
+}
+
+int solution_components(SolutionType type) {
+  switch (type) {
+    case SolutionType::scalar: return 1;
+    case SolutionType::vector: return 3;
+    case SolutionType::symmetric_tensor: return 6;
+  }
+  return 0;
+}
+
+std::vector<double> read_sol_at_vertices(const std::string& path, SolutionType type, std::size_t vertex_count,
+                                         const std::string& mesh_path) {
+  if (vertex_count == 0) throw InputError(InputErrorKind::file, mesh_path + " has no vertices to carry " + path);
+  Tokenizer in(read_whole_file(path), path);
+  // The header (MeshVersionFormatted, Dimension) and any other section before it are skipped.
+  std::string token = in.next();
+  while (!token.empty() && lowercase(token) != "solatvertices") token = in.next();
+  if (token.empty()) throw InputError(InputErrorKind::file, path + " has no SolAtVertices section");
+  // Compared with the background's count before any allocation, so a hostile count costs nothing.
+  long long count = in.next_integer("the SolAtVertices count");
+  long long fields = in.next_integer("the SolAtVertices field count");
+  long long found_type = fields == 1 ? in.next_integer("the SolAtVertices field type") : 0;
+  const std::string wanted = "1 " + std::to_string(static_cast<int>(type));
+  if (fields != 1 || found_type != static_cast<int>(type))
+    in.fail("SolAtVertices must hold one field of type " + std::to_string(static_cast<int>(type)) + " (\"" + wanted +
+            "\"), got \"" + std::to_string(fields) + (fields == 1 ? " " + std::to_string(found_type) : "") + "\"");
+  if (count < 0 || static_cast<unsigned long long>(count) != vertex_count)
+    in.fail("SolAtVertices holds " + std::to_string(count) + " values but " + mesh_path + " has " +
+            std::to_string(vertex_count) + " vertices");
+  const int components = solution_components(type);
+  std::vector<double> values;
+  values.reserve(vertex_count * components);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const std::string what = "vertex " + std::to_string(v + 1) + " of SolAtVertices";
+    for (int k = 0; k < components; ++k) {
+      if (in.exhausted()) in.fail("truncated: the file ends in the values of " + what);
+      values.push_back(in.next_real(what));
+    }
+  }
+  return values;
 }
 
 namespace {

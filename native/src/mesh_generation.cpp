@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "aabb_domain.h"
+#include "background_sizes.h"
 #include "criteria.h"
 #include "fcm/mesher.h"
 #include "initialization.h"
@@ -57,6 +58,7 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
   require(std::isfinite(p.min_size) && p.min_size > 0 && p.min_size <= p.max_size,
           "--min-size must be positive and not above --max-size");
   require(std::isfinite(p.facet_distance) && p.facet_distance > 0, "--facet-distance must be positive");
+  require(p.size_field.points.size() == 3 * p.size_field.sizes.size(), "--size-field needs one point per size");
   // Delaunay refinement terminates only for radius-edge bounds of at least 1 (facets) and 2 (cells)
   // in theory; smaller values are accepted down to 1 since the min_size guard stops it anyway.
   require(std::isfinite(p.facet_radius_edge) && p.facet_radius_edge >= 1, "--facet-radius-edge must be >= 1");
@@ -72,15 +74,21 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
 
 // Final vertex count of the triangulation, for progress bars only: 6 vertices per local-size cube
 // of each solid's volume, half the PSC vertex count for the surface, 100 for the far box and the
-// protection (bracket at 4: estimate 4048, final 3896).
+// protection (bracket at 4: estimate 4048, final 3896). With a background field, the cube's size
+// is its mean over the samples in the solid's bounding box, roughly.
 long estimate_vertex_count(const Psc& psc, const SizeField& sizes) {
   double estimate = 0.5 * psc.points.size() + 100;
   for (const Shell& shell : psc.shells) {
     double volume6 = 0;
-    for (const auto& tri : shell.triangles)
+    CGAL::Bbox_3 box;
+    for (const auto& tri : shell.triangles) {
       volume6 += CGAL::scalar_product(psc.points[tri[0]] - CGAL::ORIGIN,
                                       CGAL::cross_product(psc.points[tri[1]] - CGAL::ORIGIN, psc.points[tri[2]] - CGAL::ORIGIN));
-    estimate += std::abs(volume6) / std::pow(sizes.cell(shell.subdomain), 3);
+      box += psc.points[tri[0]].bbox();
+    }
+    const double size = sizes.cell(shell.subdomain);
+    estimate += sizes.background() ? std::abs(volume6) * sizes.background()->mean_inverse_cube(box, size)
+                                   : std::abs(volume6) / std::pow(size, 3);
   }
   return estimate < 1e15 ? static_cast<long>(estimate) : static_cast<long>(1e15);
 }
@@ -110,8 +118,8 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   stats.set("psc_min_crease_angle_edge", input_angles.crease);
   stats.set("psc_min_corner_angle", input_angles.corner_angle);
   stats.set("psc_min_corner_angle_vertex", input_angles.corner);
-  SizeField sizes(psc, parameters.max_size, parameters.local_sizes);
-  // The min-size guard follows the finest region unless it was given.
+  SizeField sizes(psc, parameters.max_size, parameters.local_sizes, parameters.size_field);
+  // The min-size guard follows the finest region (or field size) unless it was given.
   if (default_min_size) parameters.min_size = sizes.smallest() / 50;
   lap("validate");
 

@@ -108,7 +108,8 @@ std::vector<int> CreaseProtection::own_creases(int ball) const {
 
 double CreaseProtection::own_size(int ball) const {
   const ProtectingBall& b = balls_[ball];
-  return b.dimension == VertexDimension::corner ? sizes_.corner(b.feature) : sizes_.crease(b.feature);
+  double size = b.dimension == VertexDimension::corner ? sizes_.corner(b.feature) : sizes_.crease(b.feature);
+  return std::min(size, sizes_.at(b.center));
 }
 
 double CreaseProtection::roomy_radius(int ball, double radius) const {
@@ -162,7 +163,11 @@ double CreaseProtection::segment_size(int chain, int k) const {
   double size = sizes_.crease(c.crease_id);
   for (int ball : {c.balls[k], c.balls[k + 1]})
     if (balls_[ball].dimension == VertexDimension::corner) size = std::min(size, sizes_.corner(balls_[ball].feature));
-  return size;
+  if (!sizes_.background()) return size;
+  // The field at both ends and halfway, so crease samples follow it as the facets and cells do.
+  const Point& a = balls_[c.balls[k]].center;
+  const Point& b = balls_[c.balls[k + 1]].center;
+  return std::min({size, sizes_.at(a), sizes_.at(b), sizes_.at(CGAL::midpoint(a, b))});
 }
 
 bool CreaseProtection::adjacent(int a, int b) const {

@@ -23,7 +23,8 @@ struct ProtectingBall {
 
 class CreaseProtection {
  public:
-  // Segments are at most sizes.crease(id) long, and sizes.corner(v) next to a corner v.
+  // Segments are at most sizes.crease(id) long, sizes.corner(v) next to a corner v, and the
+  // background field's size at their ends and midpoint.
   CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, double min_size,
                    double max_chord_error);
 

@@ -99,6 +99,18 @@ def check_local_size(points, tets, solid, size, _other_size):
           % (solid, max(inside), size, sum(others) / len(others)))
 
 
+def check_max_edge(points, tets, x_max, size):
+    """Every tet whose centroid has x <= x_max has its edges at most `size` long."""
+    x_max, size = float(x_max), float(size)
+    near = [t for t in tets if sum(points[i - 1][0] for i in t[:4]) / 4 <= x_max]
+    if not near:
+        fail("no tet with its centroid at x <= %g" % x_max)
+    longest = max(math.dist(points[t[a] - 1], points[t[b] - 1]) for t in near for a in range(4) for b in range(a + 1, 4))
+    if longest > size:
+        fail("%d tets at x <= %g: longest edge %.4g above %g" % (len(near), x_max, longest, size))
+    print("max edge: %d tets at x <= %g, longest edge %.4g <= %g" % (len(near), x_max, longest, size))
+
+
 def fail(message):
     print("FAIL: " + message)
     sys.exit(1)
@@ -118,6 +130,8 @@ def main():
                     help="KEY>=VALUE or KEY<=VALUE or KEY=VALUE on the STATS line, e.g. min_dihedral>=14")
     ap.add_argument("--expect-local-size", default="",
                     help="S,H,H_OTHER: every tet edge of solid S at most H, the other solids' mean edge above H")
+    ap.add_argument("--expect-max-edge", default="",
+                    help="X,H: every tet whose centroid has x <= X has no edge longer than H")
     o = ap.parse_args()
 
     command = [o.fcm_tet] + (["--validate", o.input] if o.validate else [o.input, o.output]) + o.args.split()
@@ -166,6 +180,8 @@ def main():
         print("ok: %d tets in %d solids, %d interface triangles, min dihedral %.2f, %.3f s"
               % (len(tets), len({t[4] for t in tets}), interfaces, stats["min_dihedral"], stats["time_total"]))
         return
+    if o.expect_max_edge:
+        check_max_edge(points, tets, *o.expect_max_edge.split(","))
     expected = surface_volume(in_points, in_ints["Triangles"])
     volume = sum(volumes)
     if abs(volume - expected) > o.tolerance * expected:

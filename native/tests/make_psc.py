@@ -6,7 +6,7 @@ a seam crease with the side patch on both sides, tagged like FreeCAD's Part cyli
 (the cylinder with a bore: a concave curved patch), wedge
 (acute 30-degree crease), thin plate (creases closer than max-size).
 Bad parts: open, flipped, self-intersecting, untagged, untagged crease, truncated, NaN, bad index,
-negative count.  Usage: make_psc.py OUTDIR
+negative count. Size fields (--size-field) for the long box, good and bad.  Usage: make_psc.py OUTDIR
 """
 import math
 import os
@@ -308,6 +308,42 @@ def bad_multi_solid_inputs():
     }
 
 
+def size_field(fine, gradient, box_min, box_max, counts):
+    """A background grid over a box and its sizes, fine + gradient * x (MEDIT .mesh and .sol
+    texts; one tetrahedron in the .mesh, which fcm-tet ignores)."""
+    axes = [[lo + (hi - lo) * i / (n - 1) for i in range(n)] for lo, hi, n in zip(box_min, box_max, counts)]
+    points = [(x, y, z) for x in axes[0] for y in axes[1] for z in axes[2]]
+    mesh = ["MeshVersionFormatted 2", "Dimension 3", "Vertices", str(len(points))]
+    mesh += ["%.17g %.17g %.17g 0" % p for p in points]
+    mesh += ["Tetrahedra", "1", "1 2 %d %d 0" % (counts[2] + 1, counts[1] * counts[2] + 1), "End", ""]
+    sizes = ["%.17g" % (fine + gradient * x) for x, _, _ in points]
+    return "\n".join(mesh), sizes
+
+
+def sol_text(sizes, count=None, field="1 1"):
+    header = ["MeshVersionFormatted 2", "Dimension 3", "SolAtVertices", str(len(sizes) if count is None else count), field]
+    return "\n".join(header + sizes + ["End", ""])
+
+
+def write_size_fields(outdir):
+    """field_long_box: 1 mm at x = 0 growing to 6 mm at x = 100 over the long box; bad variants."""
+    mesh, sizes = size_field(1.0, 0.05, (-1.0, -1.0, -1.0), (101.0, 11.0, 11.0), (13, 3, 3))
+    negative = sizes[:2] + ["-0.5"] + sizes[3:]
+    files = {
+        "field_long_box.mesh": mesh,
+        "field_long_box.sol": sol_text(sizes),
+        "bad_field_count.sol": sol_text(sizes[:-1]),
+        "bad_field_type.sol": sol_text(sizes, field="1 3"),
+        "bad_field_truncated.sol": sol_text(sizes[:-5], count=len(sizes)).replace("End\n", ""),
+        "bad_field_negative.sol": sol_text(negative),
+        "bad_field_nan.sol": sol_text(sizes[:6] + ["nan"] + sizes[7:]),
+        "bad_field_no_section.sol": "MeshVersionFormatted 2\nDimension 3\nEnd\n",
+    }
+    for name, text in files.items():
+        with open(os.path.join(outdir, name), "w") as f:
+            f.write(text)
+
+
 def main(outdir):
     os.makedirs(outdir, exist_ok=True)
     cube = lambda: box(10.0, 10.0, 10.0, 2.5)
@@ -331,6 +367,7 @@ def main(outdir):
     for name, text in parts.items():
         with open(os.path.join(outdir, name + ".mesh"), "w") as f:
             f.write(text)
+    write_size_fields(outdir)
 
 
 if __name__ == "__main__":

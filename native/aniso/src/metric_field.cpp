@@ -3,7 +3,6 @@
 #include "delaunay_types.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "fcm/input_error.h"
@@ -94,33 +93,13 @@ std::unique_ptr<MetricField> constant_metric_field(const Mat3& m) {
 std::unique_ptr<MetricField> background_metric_field(const std::string& mesh_path,
                                                      const std::string& sol_path) {
   fcm::MeditMesh background = fcm::read_medit(mesh_path);
-  std::ifstream in(sol_path);
-  if (!in) file_error("cannot open the metric file " + sol_path);
-  std::string word;
-  long count = -1;
-  while (in >> word) {
-    if (word == "SolAtVertices") {
-      int fields = 0, type = 0;
-      if (!(in >> count >> fields >> type) || count < 0)
-        file_error(sol_path + ": SolAtVertices needs a count and a field description");
-      if (fields != 1 || type != 3)
-        file_error(sol_path + ": SolAtVertices must hold one symmetric tensor per vertex (\"1 3\"), got \"" +
-                   std::to_string(fields) + " " + std::to_string(type) + "\"");
-      break;
-    }
-  }
-  if (count < 0) file_error(sol_path + " has no SolAtVertices section");
-  if (std::size_t(count) != background.vertex_count())
-    file_error(sol_path + " holds " + std::to_string(count) + " tensors but " + mesh_path + " has " +
-               std::to_string(background.vertex_count()) + " vertices");
+  const std::vector<double> file_order = fcm::read_sol_at_vertices(
+      sol_path, fcm::SolutionType::symmetric_tensor, background.vertex_count(), mesh_path);
   std::vector<Vec3> points;
   std::vector<Mat3> logs;
-  for (long i = 0; i < count; ++i) {
-    double file_order[6];  // m11 m12 m22 m13 m23 m33
-    for (double& value : file_order)
-      if (!(in >> value)) file_error(sol_path + ": tensor " + std::to_string(i + 1) + " is truncated");
-    const double rows[6] = {file_order[0], file_order[1], file_order[3],
-                            file_order[2], file_order[4], file_order[5]};
+  for (std::size_t i = 0; i < background.vertex_count(); ++i) {
+    const double* t = &file_order[6 * i];  // m11 m12 m22 m13 m23 m33
+    const double rows[6] = {t[0], t[1], t[3], t[2], t[4], t[5]};
     logs.push_back(symmetric_log(checked_tensor(rows, sol_path + ": tensor " + std::to_string(i + 1))));
     points.emplace_back(background.points[3 * i], background.points[3 * i + 1], background.points[3 * i + 2]);
   }

@@ -35,4 +35,17 @@ MeditMesh parse_medit(const std::string& text, const std::string& source_name);
 // Throws InputError(file) when the file cannot be written.
 void write_medit(const std::string& path, const MeditMesh& mesh);
 
+// MEDIT solution field types (the .sol "SolAtVertices" type codes, Mmg/Gmsh's convention).
+enum class SolutionType { scalar = 1, vector = 2, symmetric_tensor = 3 };
+// Numbers per vertex of a solution type: 1, 3, 6 (tensors in file order m11 m12 m22 m13 m23 m33).
+int solution_components(SolutionType type);
+
+// Reads the SolAtVertices section of the MEDIT .sol file `path`: one field of `type` per vertex of
+// the background mesh `mesh_path`, which has `vertex_count` vertices. Returns the numbers in file
+// order, solution_components(type) per vertex. Throws InputError(file) naming the file: no
+// background vertices, cannot open, no SolAtVertices section, another field description, a count
+// other than vertex_count (both numbers), truncated data, a non-finite number (naming the vertex).
+std::vector<double> read_sol_at_vertices(const std::string& path, SolutionType type, std::size_t vertex_count,
+                                         const std::string& mesh_path);
+
 }  // namespace fcm

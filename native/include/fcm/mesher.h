@@ -28,6 +28,20 @@ struct LocalSize {
   double size = 0;
 };
 
+// A spatially varying size: a size (maximum edge length) at each vertex of a background point
+// set, interpolated linearly in the cells of the points' Delaunay triangulation, the nearest
+// point's size outside their convex hull. Empty: no field.
+struct SizeSamples {
+  std::vector<double> points;  // x y z per sample
+  std::vector<double> sizes;   // one per sample, finite and > 0
+  bool empty() const { return sizes.empty(); }
+};
+
+// The vertices of the MEDIT mesh `mesh_path` (its elements are ignored) and the scalar
+// SolAtVertices of `sol_path` (Mmg/Gmsh's isotropic size file). Throws InputError(file) naming the
+// file at fault, and the 1-based vertex of a size that is not finite and > 0.
+SizeSamples read_size_field(const std::string& mesh_path, const std::string& sol_path);
+
 struct MeshParameters {
   double max_size = 0;           // required, > 0
   double min_size = 0;           // 0 = max_size / 50
@@ -44,6 +58,7 @@ struct MeshParameters {
   double lock_min_dihedral = 45;   // excellent cells (locking, paper 2.7): all dihedral angles in [min, max]
   double lock_max_dihedral = 95;
   std::vector<LocalSize> local_sizes;  // mesh regions, each below max_size
+  SizeSamples size_field;              // --size-field: the local size is also at most the field's
 };
 
 // Reads a local sizes file: one "Solid|Face|Edge|Vertex INDEX SIZE" per line, '#' comments;
