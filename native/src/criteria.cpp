@@ -119,6 +119,24 @@ SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSiz
 
 double SizeField::at(const Point& x) const { return background_ ? background_->at(x) : HUGE_VAL; }
 
+// Each edge against the field at its midpoint, not the element against the field at its centroid:
+// crease segments are bounded at their midpoints too (protecting_balls.cpp), so a protected
+// segment, which refinement cannot break, never makes its cells and facets too big. Measured at
+// the centroid, the cells around a 4.0 segment on the bracket with the field 4.04 at its midpoint
+// but less at their centroids stayed too big whatever was inserted: 44,000 vertices, not 4,000.
+// The 1e-9 is the crease test's tolerance.
+bool SizeField::field_exceeded(const Point* corners, int count) const {
+  constexpr double kTolerance = 1 + 1e-9;
+  const double smallest2 = field_smallest_ * field_smallest_;
+  for (int a = 0; a < count; ++a)
+    for (int b = a + 1; b < count; ++b) {
+      double length2 = CGAL::squared_distance(corners[a], corners[b]);
+      if (length2 > smallest2 && length2 > CGAL::square(kTolerance * at(CGAL::midpoint(corners[a], corners[b]))))
+        return true;
+    }
+  return false;
+}
+
 Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
   const FacetInfo& facet = c->info().facets[i];
   VertexHandle v[3] = {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
@@ -134,7 +152,7 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
   for (VertexHandle vh : v) topology_ok = topology_ok && rd.vertex_on_patch(vh, facet.patch);
   if (!topology_ok) {
     result.defect = Defect::topology;
-  } else if (criteria.sizes.exceeded(longest2, criteria.sizes.facet(facet.patch), CGAL::centroid(p[0], p[1], p[2]))) {
+  } else if (criteria.sizes.exceeded(longest2, criteria.sizes.facet(facet.patch), p, 3)) {
     result.defect = Defect::size;
   } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * result.shortest_edge)) {
     // Radius of the surface Delaunay ball, not of the triangle: it is the distance at which the
@@ -205,10 +223,9 @@ Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, C
   double volume6 = std::abs(CGAL::determinant(position(c->vertex(1)) - position(c->vertex(0)),
                                               position(c->vertex(2)) - position(c->vertex(0)),
                                               position(c->vertex(3)) - position(c->vertex(0))));
-  // The field at the centroid: the circumcenter of a flat cell may lie far outside it.
-  const Point centroid = CGAL::centroid(position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)),
-                                        position(c->vertex(3)));
-  if (info.has_far_vertex || criteria.sizes.exceeded(longest2, criteria.sizes.cell(info.subdomain), centroid))
+  const Point corners[4] = {position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)),
+                            position(c->vertex(3))};
+  if (info.has_far_vertex || criteria.sizes.exceeded(longest2, criteria.sizes.cell(info.subdomain), corners, 4))
     result.defect = Defect::size;
   else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
     result.defect = Defect::shape;

@@ -15,8 +15,8 @@ class BackgroundSizes;
 // The maximum edge length on every feature, from max_size and the mesh regions. A size reaches
 // down the dimensions: a solid's size bounds its cells, the facets of its patches, their creases
 // and corners; a face's bounds its facets, creases and corners; an edge's its crease and ends.
-// The background field (--size-field), if any, bounds every element further at its location:
-// the local size is min(the entity's size, at(x)).
+// The background field (--size-field), if any, bounds every edge further by its value at the
+// edge's midpoint.
 class SizeField {
  public:
   SizeField() = default;
@@ -33,15 +33,17 @@ class SizeField {
   // The background field at x; infinite without one.
   double at(const Point& x) const;
   const BackgroundSizes* background() const { return background_.get(); }
-  // Whether an element whose longest edge has squared length `longest2` exceeds
-  // min(entity_size, at(x)). The field is only queried when its smallest size cannot decide, so
-  // without a field this is the plain entity test.
-  bool exceeded(double longest2, double entity_size, const Point& x) const {
+  // Whether an element (its `count` corners, its longest edge of squared length `longest2`) is too
+  // big: the longest edge above entity_size, or an edge longer than the field at its midpoint.
+  // The field is only queried when its smallest size cannot decide, so without a field this is
+  // the plain entity test.
+  bool exceeded(double longest2, double entity_size, const Point* corners, int count) const {
     if (longest2 > entity_size * entity_size) return true;
-    return background_ && longest2 > field_smallest_ * field_smallest_ && longest2 > CGAL::square(at(x));
+    return background_ && longest2 > field_smallest_ * field_smallest_ && field_exceeded(corners, count);
   }
 
  private:
+  bool field_exceeded(const Point* corners, int count) const;
   double lookup(const std::vector<double>& sizes, int index) const {
     return index >= 0 && static_cast<std::size_t>(index) < sizes.size() ? sizes[index] : max_size_;
   }

@@ -50,6 +50,27 @@ fcm_check(multi_local_size two_boxes --args "--max-size 3 --local-sizes ${CMAKE_
           --expect-stat "subdomain_violations=0" --expect-local-size "2,1.0,3.0")
 fcm_check(bad_local_size two_boxes --args "--max-size 3 --local-sizes ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sizes.txt"
           --expect-exit 3 --expect-message "the input has no Solid7")
+# A size field (--size-field, make_psc.py): 1 mm at x = 0 growing linearly to 6 mm at x = 100 on
+# the 100 x 10 x 10 long box. No edge may be longer than the field at its midpoint (criteria.h;
+# crease segments too, and the flips after extraction add no edge), so edges centred at x <= 5
+# are at most 1.25 long (the fine size x 1.25; measured: 1.234). 5,793 vertices (2.6 s) against
+# 47,261 (26.7 s) for the whole box at --max-size 1.
+set(FIELD_ARGS "--size-field ${PSC_DIR}/field_long_box.mesh")
+fcm_check(size_field_long_box long_box --args "--max-size 8 ${FIELD_ARGS} ${PSC_DIR}/field_long_box.sol"
+          --expect-max-edge "5,1.2500001" --expect-stat "vertices<=8000" --expect-stat "min_dihedral>=15")
+# Bad .sol files: exit 3, the message names the fault.
+function(fcm_bad_size_field name message)
+  fcm_check(bad_size_field_${name} long_box --args "--max-size 8 ${FIELD_ARGS} ${PSC_DIR}/bad_field_${name}.sol"
+            --expect-exit 3 --expect-message "${message}")
+endfunction()
+fcm_bad_size_field(count "holds 116 values but")
+fcm_bad_size_field(type "one field of type 1")
+fcm_bad_size_field(truncated "truncated")
+fcm_bad_size_field(negative "the size of vertex 3 is -0.5")
+fcm_bad_size_field(nan "non-finite value 'nan' for vertex 7")
+fcm_bad_size_field(no_section "no SolAtVertices section")
+fcm_check(bad_size_field_missing long_box --args "--max-size 8 ${FIELD_ARGS} ${PSC_DIR}/missing.sol"
+          --expect-exit 3 --expect-message "cannot open")
 fcm_check(bad_same_sides bad_same_sides --validate --expect-exit 2 --expect-message "Face6 has subdomain 1 on both sides")
 fcm_check(bad_interface_sides bad_interface_sides --validate --expect-exit 2
           --expect-message "inconsistent orientation of Solid1")
@@ -128,6 +149,10 @@ set_tests_properties(relocation_undo_bracket PROPERTIES TIMEOUT 120)
 fcm_library_test(fcm_hiding_insert_test hiding_insert_test.cpp)
 add_test(NAME hiding_insert_bracket COMMAND fcm_hiding_insert_test ${CMAKE_CURRENT_SOURCE_DIR}/data/bracket.mesh 8)
 set_tests_properties(hiding_insert_bracket PROPERTIES TIMEOUT 120)
+
+# The --size-field interpolation: linear inside the background hull, nearest sample outside.
+fcm_library_test(fcm_background_sizes_test background_sizes_test.cpp)
+add_test(NAME background_sizes COMMAND fcm_background_sizes_test)
 
 # 3-2 flips of the output mesh: taken when they improve it, never across a subdomain or a boundary.
 fcm_library_test(fcm_flips_test flips_test.cpp)

@@ -100,15 +100,15 @@ def check_local_size(points, tets, solid, size, _other_size):
 
 
 def check_max_edge(points, tets, x_max, size):
-    """Every tet whose centroid has x <= x_max has its edges at most `size` long."""
+    """Every tet edge whose midpoint has x <= x_max is at most `size` long."""
     x_max, size = float(x_max), float(size)
-    near = [t for t in tets if sum(points[i - 1][0] for i in t[:4]) / 4 <= x_max]
+    edges = {tuple(sorted((t[a], t[b]))) for t in tets for a in range(4) for b in range(a + 1, 4)}
+    near = [math.dist(points[a - 1], points[b - 1]) for a, b in edges if (points[a - 1][0] + points[b - 1][0]) / 2 <= x_max]
     if not near:
-        fail("no tet with its centroid at x <= %g" % x_max)
-    longest = max(math.dist(points[t[a] - 1], points[t[b] - 1]) for t in near for a in range(4) for b in range(a + 1, 4))
-    if longest > size:
-        fail("%d tets at x <= %g: longest edge %.4g above %g" % (len(near), x_max, longest, size))
-    print("max edge: %d tets at x <= %g, longest edge %.4g <= %g" % (len(near), x_max, longest, size))
+        fail("no edge with its midpoint at x <= %g" % x_max)
+    if max(near) > size:
+        fail("%d edges at x <= %g: longest %.4g above %g" % (len(near), x_max, max(near), size))
+    print("max edge: %d edges at x <= %g, longest %.6g <= %g" % (len(near), x_max, max(near), size))
 
 
 def fail(message):
@@ -131,7 +131,7 @@ def main():
     ap.add_argument("--expect-local-size", default="",
                     help="S,H,H_OTHER: every tet edge of solid S at most H, the other solids' mean edge above H")
     ap.add_argument("--expect-max-edge", default="",
-                    help="X,H: every tet whose centroid has x <= X has no edge longer than H")
+                    help="X,H: every tet edge whose midpoint has x <= X is at most H long")
     o = ap.parse_args()
 
     command = [o.fcm_tet] + (["--validate", o.input] if o.validate else [o.input, o.output]) + o.args.split()
