@@ -31,12 +31,38 @@ BackgroundSizes::BackgroundSizes(const SizeSamples& samples) : sizes_(samples.si
     smallest_ = std::min(smallest_, sizes_[i]);
   }
   triangulation_.insert(sites.begin(), sites.end());
+  if (triangulation_.dimension() < 3) return;  // no cells: every query takes the nearest sample
+  for (const auto& site : sites) box_ += site.first.bbox();
+  buckets_per_axis_ = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(sites.size()))));
+  const int n = buckets_per_axis_;
+  bucket_cells_.reserve(static_cast<std::size_t>(n) * n * n);
+  Delaunay::Cell_handle previous;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        auto center = [&](int axis, int index) {
+          return box_.min(axis) + (box_.max(axis) - box_.min(axis)) * (index + 0.5) / n;
+        };
+        previous = triangulation_.locate(Point(center(0, i), center(1, j), center(2, k)), previous);
+        bucket_cells_.push_back(previous);
+      }
+}
+
+BackgroundSizes::Delaunay::Cell_handle BackgroundSizes::start_cell(const Point& x) const {
+  const int n = buckets_per_axis_;
+  int index[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    double extent = box_.max(axis) - box_.min(axis);
+    double t = extent > 0 ? (x[axis] - box_.min(axis)) / extent : 0;
+    index[axis] = std::clamp(static_cast<int>(std::floor(t * n)), 0, n - 1);
+  }
+  return bucket_cells_[(static_cast<std::size_t>(index[0]) * n + index[1]) * n + index[2]];
 }
 
 double BackgroundSizes::at(const Point& x) const {
+  Delaunay::Cell_handle cell;  // outside the hull: the infinite cell there starts the nearest search
   if (triangulation_.dimension() == 3) {
-    Delaunay::Cell_handle cell = triangulation_.locate(x, hint_);
-    hint_ = cell;
+    cell = triangulation_.locate(x, start_cell(x));
     if (!triangulation_.is_infinite(cell)) {
       // Barycentric coordinates: the signed volumes with x in place of each corner.
       Point corner[4];
@@ -55,7 +81,7 @@ double BackgroundSizes::at(const Point& x) const {
       return std::clamp(size, low, high);
     }
   }
-  return sizes_[triangulation_.nearest_vertex(x, hint_)->info()];
+  return sizes_[triangulation_.nearest_vertex(x, cell)->info()];
 }
 
 double BackgroundSizes::mean_inverse_cube(const CGAL::Bbox_3& box, double cap) const {

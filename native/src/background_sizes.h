@@ -25,11 +25,18 @@ class BackgroundSizes {
   using Delaunay = CGAL::Delaunay_triangulation_3<
       Kernel, CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>>>;
 
+  // The cell the walk to x starts from: the one holding the center of x's bucket.
+  Delaunay::Cell_handle start_cell(const Point& x) const;
+
   Delaunay triangulation_;
   std::vector<double> sizes_;
   double smallest_ = HUGE_VAL;
-  // Queries come from neighbouring elements in turn: starting the walk at the last cell is short.
-  mutable Delaunay::Cell_handle hint_;
+  // A grid of about one bucket per sample over the samples' box, each with the cell holding its
+  // center: a walk from there crosses a few cells. Walking from the previous query's cell cost a
+  // quarter of the meshing time, the refinement jumping across the part between elements.
+  CGAL::Bbox_3 box_;
+  int buckets_per_axis_ = 1;
+  std::vector<Delaunay::Cell_handle> bucket_cells_;
 };
 
 }  // namespace fcm

@@ -218,13 +218,11 @@ Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, C
       longest2 = std::max(longest2, e2);
     }
   result.shortest_edge = std::sqrt(shortest2);
-  // Four (nearly) coplanar vertices, e.g. cocircular samples of two parallel circular creases:
-  // the weights can make such a cell look round in the power metric, so test it unweighted.
-  double volume6 = std::abs(CGAL::determinant(position(c->vertex(1)) - position(c->vertex(0)),
-                                              position(c->vertex(2)) - position(c->vertex(0)),
-                                              position(c->vertex(3)) - position(c->vertex(0))));
   const Point corners[4] = {position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)),
                             position(c->vertex(3))};
+  // Four (nearly) coplanar vertices, e.g. cocircular samples of two parallel circular creases:
+  // the weights can make such a cell look round in the power metric, so test it unweighted.
+  double volume6 = std::abs(CGAL::determinant(corners[1] - corners[0], corners[2] - corners[0], corners[3] - corners[0]));
   if (info.has_far_vertex || criteria.sizes.exceeded(longest2, criteria.sizes.cell(info.subdomain), corners, 4))
     result.defect = Defect::size;
   else if (radius2 > CGAL::square(criteria.cell_radius_edge) * shortest2)
