@@ -10,16 +10,15 @@
 namespace fcm {
 
 SizeSamples read_size_field(const std::string& mesh_path, const std::string& sol_path) {
-  MeditMesh background = read_medit(mesh_path);
   SizeSamples samples;
-  samples.sizes = read_sol_at_vertices(sol_path, SolutionType::scalar, background.vertex_count(), mesh_path);
+  samples.points = read_medit_vertices(mesh_path);
+  samples.sizes = read_sol_at_vertices(sol_path, SolutionType::scalar, samples.points.size() / 3, mesh_path);
   for (std::size_t v = 0; v < samples.sizes.size(); ++v)
     if (!(samples.sizes[v] > 0)) {  // finite already: the reader refuses inf and nan
       std::ostringstream message;
       message << sol_path << ": the size of vertex " << v + 1 << " is " << samples.sizes[v] << "; sizes must be > 0";
       throw InputError(InputErrorKind::file, message.str());
     }
-  samples.points = std::move(background.points);
   return samples;
 }
 

@@ -202,6 +202,28 @@ MeditMesh parse_medit(const std::string& text, const std::string& source_name) {
   return mesh;
 }
 
+namespace {
+// Skips tokens up to `keyword` (case-insensitive); false at the end of the file.
+bool skip_to_section(Tokenizer& in, const std::string& keyword) {
+  for (std::string token = in.next(); !token.empty(); token = in.next())
+    if (lowercase(token) == keyword) return true;
+  return false;
+}
+}  // namespace
+
+std::vector<double> read_medit_vertices(const std::string& path) {
+  Tokenizer in(read_whole_file(path), path);
+  if (!skip_to_section(in, "vertices")) throw InputError(InputErrorKind::file, path + " has no Vertices section");
+  std::size_t count = in.next_count("Vertices", 4);
+  std::vector<double> points;
+  points.reserve(3 * count);
+  for (std::size_t v = 0; v < count; ++v) {
+    for (int k = 0; k < 3; ++k) points.push_back(in.next_real("Vertices"));
+    in.next_integer("Vertices");  // the ref
+  }
+  return points;
+}
+
 int solution_components(SolutionType type) {
   switch (type) {
     case SolutionType::scalar: return 1;
@@ -216,9 +238,8 @@ std::vector<double> read_sol_at_vertices(const std::string& path, SolutionType t
   if (vertex_count == 0) throw InputError(InputErrorKind::file, mesh_path + " has no vertices to carry " + path);
   Tokenizer in(read_whole_file(path), path);
   // The header (MeshVersionFormatted, Dimension) and any other section before it are skipped.
-  std::string token = in.next();
-  while (!token.empty() && lowercase(token) != "solatvertices") token = in.next();
-  if (token.empty()) throw InputError(InputErrorKind::file, path + " has no SolAtVertices section");
+  if (!skip_to_section(in, "solatvertices"))
+    throw InputError(InputErrorKind::file, path + " has no SolAtVertices section");
   // Compared with the background's count before any allocation, so a hostile count costs nothing.
   long long count = in.next_integer("the SolAtVertices count");
   long long fields = in.next_integer("the SolAtVertices field count");

@@ -310,12 +310,12 @@ def bad_multi_solid_inputs():
 
 def size_field(fine, gradient, box_min, box_max, counts):
     """A background grid over a box and its sizes, fine + gradient * x (MEDIT .mesh and .sol
-    texts; one tetrahedron in the .mesh, which fcm-tet ignores)."""
+    texts; the .mesh also has a section of Mmg's and one tetrahedron, which fcm-tet skips)."""
     axes = [[lo + (hi - lo) * i / (n - 1) for i in range(n)] for lo, hi, n in zip(box_min, box_max, counts)]
     points = [(x, y, z) for x in axes[0] for y in axes[1] for z in axes[2]]
     mesh = ["MeshVersionFormatted 2", "Dimension 3", "Vertices", str(len(points))]
     mesh += ["%.17g %.17g %.17g 0" % p for p in points]
-    mesh += ["Tetrahedra", "1", "1 2 %d %d 0" % (counts[2] + 1, counts[1] * counts[2] + 1), "End", ""]
+    mesh += ["RequiredVertices", "1", "1", "Tetrahedra", "1", "1 2 %d %d 0" % (counts[2] + 1, counts[1] * counts[2] + 1), "End", ""]
     sizes = ["%.17g" % (fine + gradient * x) for x, _, _ in points]
     return "\n".join(mesh), sizes
 

@@ -92,16 +92,17 @@ std::unique_ptr<MetricField> constant_metric_field(const Mat3& m) {
 
 std::unique_ptr<MetricField> background_metric_field(const std::string& mesh_path,
                                                      const std::string& sol_path) {
-  fcm::MeditMesh background = fcm::read_medit(mesh_path);
-  const std::vector<double> file_order = fcm::read_sol_at_vertices(
-      sol_path, fcm::SolutionType::symmetric_tensor, background.vertex_count(), mesh_path);
+  const std::vector<double> coordinates = fcm::read_medit_vertices(mesh_path);
+  const std::size_t count = coordinates.size() / 3;
+  const std::vector<double> file_order =
+      fcm::read_sol_at_vertices(sol_path, fcm::SolutionType::symmetric_tensor, count, mesh_path);
   std::vector<Vec3> points;
   std::vector<Mat3> logs;
-  for (std::size_t i = 0; i < background.vertex_count(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const double* t = &file_order[6 * i];  // m11 m12 m22 m13 m23 m33
     const double rows[6] = {t[0], t[1], t[3], t[2], t[4], t[5]};
     logs.push_back(symmetric_log(checked_tensor(rows, sol_path + ": tensor " + std::to_string(i + 1))));
-    points.emplace_back(background.points[3 * i], background.points[3 * i + 1], background.points[3 * i + 2]);
+    points.emplace_back(coordinates[3 * i], coordinates[3 * i + 1], coordinates[3 * i + 2]);
   }
   return std::make_unique<BackgroundField>(points, std::move(logs));
 }

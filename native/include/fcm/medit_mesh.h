@@ -35,6 +35,11 @@ MeditMesh parse_medit(const std::string& text, const std::string& source_name);
 // Throws InputError(file) when the file cannot be written.
 void write_medit(const std::string& path, const MeditMesh& mesh);
 
+// The Vertices section of a MEDIT mesh (x y z per vertex), every other section skipped unread:
+// a background mesh from Mmg or Gmsh may carry sections read_medit refuses (Ridges, Normals,
+// Hexahedra). Throws InputError(file): cannot open, no Vertices section, truncated, not finite.
+std::vector<double> read_medit_vertices(const std::string& path);
+
 // MEDIT solution field types (the .sol "SolAtVertices" type codes, Mmg/Gmsh's convention).
 enum class SolutionType { scalar = 1, vector = 2, symmetric_tensor = 3 };
 // Numbers per vertex of a solution type: 1, 3, 6 (tensors in file order m11 m12 m22 m13 m23 m33).
