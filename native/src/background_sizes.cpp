@@ -45,17 +45,65 @@ BackgroundSizes::BackgroundSizes(const SizeSamples& samples) : sizes_(samples.si
         previous = triangulation_.locate(Point(center(0, i), center(1, j), center(2, k)), previous);
         bucket_cells_.push_back(previous);
       }
+  bound_buckets();
 }
 
-BackgroundSizes::Delaunay::Cell_handle BackgroundSizes::start_cell(const Point& x) const {
+int BackgroundSizes::axis_index(int axis, double coordinate) const {
+  double extent = box_.max(axis) - box_.min(axis);
+  double t = extent > 0 ? (coordinate - box_.min(axis)) / extent : 0;
+  return std::clamp(static_cast<int>(std::floor(t * buckets_per_axis_)), 0, buckets_per_axis_ - 1);
+}
+
+std::size_t BackgroundSizes::bucket(const Point& x) const {
+  const std::size_t n = buckets_per_axis_;
+  return (axis_index(0, x.x()) * n + axis_index(1, x.y())) * n + axis_index(2, x.z());
+}
+
+// Inside the hull the field is a convex combination of the sizes at the corners of the cell
+// holding x, so the smallest corner size of every cell whose box meets the bucket bounds it there.
+// A bucket with a corner outside the hull (convex: then only) keeps 0.
+void BackgroundSizes::bound_buckets() {
   const int n = buckets_per_axis_;
-  int index[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    double extent = box_.max(axis) - box_.min(axis);
-    double t = extent > 0 ? (x[axis] - box_.min(axis)) / extent : 0;
-    index[axis] = std::clamp(static_cast<int>(std::floor(t * n)), 0, n - 1);
+  bucket_lower_bounds_.assign(bucket_cells_.size(), HUGE_VAL);
+  for (auto cell = triangulation_.finite_cells_begin(); cell != triangulation_.finite_cells_end(); ++cell) {
+    CGAL::Bbox_3 cell_box;
+    double smallest = HUGE_VAL;
+    for (int i = 0; i < 4; ++i) {
+      cell_box += cell->vertex(i)->point().bbox();
+      smallest = std::min(smallest, sizes_[cell->vertex(i)->info()]);
+    }
+    int low[3], high[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      low[axis] = axis_index(axis, cell_box.min(axis));
+      high[axis] = axis_index(axis, cell_box.max(axis));
+    }
+    for (int i = low[0]; i <= high[0]; ++i)
+      for (int j = low[1]; j <= high[1]; ++j)
+        for (int k = low[2]; k <= high[2]; ++k) {
+          double& bound = bucket_lower_bounds_[(static_cast<std::size_t>(i) * n + j) * n + k];
+          bound = std::min(bound, smallest);
+        }
   }
-  return bucket_cells_[(static_cast<std::size_t>(index[0]) * n + index[1]) * n + index[2]];
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        bool inside = true;
+        for (int corner = 0; corner < 8 && inside; ++corner) {
+          int at_index[3] = {i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)};
+          double c[3];
+          for (int axis = 0; axis < 3; ++axis)
+            c[axis] = box_.min(axis) + (box_.max(axis) - box_.min(axis)) * at_index[axis] / n;
+          inside = !triangulation_.is_infinite(triangulation_.locate(Point(c[0], c[1], c[2])));
+        }
+        if (!inside) bucket_lower_bounds_[(static_cast<std::size_t>(i) * n + j) * n + k] = 0;
+      }
+}
+
+double BackgroundSizes::lower_bound(const Point& x) const {
+  if (bucket_lower_bounds_.empty()) return 0;
+  for (int axis = 0; axis < 3; ++axis)
+    if (x[axis] < box_.min(axis) || x[axis] > box_.max(axis)) return 0;  // clamped buckets do not hold x
+  return bucket_lower_bounds_[bucket(x)];
 }
 
 double BackgroundSizes::at(const Point& x) const {

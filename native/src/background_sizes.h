@@ -16,6 +16,10 @@ class BackgroundSizes {
   explicit BackgroundSizes(const SizeSamples& samples);
 
   double at(const Point& x) const;
+  // A size at most at(x), without a walk: the smallest sample size of the cells that may meet x's
+  // bucket where that bucket lies inside the hull, 0 elsewhere. Lets edges well below the field
+  // skip the walk.
+  double lower_bound(const Point& x) const;
   double smallest() const { return smallest_; }
   // Mean of 1 / min(size, cap)^3 over the samples inside `box` (the field at its center when none
   // is): vertices per volume, up to a constant, for the progress estimate.
@@ -25,8 +29,11 @@ class BackgroundSizes {
   using Delaunay = CGAL::Delaunay_triangulation_3<
       Kernel, CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>>>;
 
-  // The cell the walk to x starts from: the one holding the center of x's bucket.
-  Delaunay::Cell_handle start_cell(const Point& x) const;
+  // x's bucket (clamped into the box) and the cell its walk starts from: the one at the bucket's center.
+  int axis_index(int axis, double coordinate) const;
+  std::size_t bucket(const Point& x) const;
+  Delaunay::Cell_handle start_cell(const Point& x) const { return bucket_cells_[bucket(x)]; }
+  void bound_buckets();
 
   Delaunay triangulation_;
   std::vector<double> sizes_;
@@ -37,6 +44,7 @@ class BackgroundSizes {
   CGAL::Bbox_3 box_;
   int buckets_per_axis_ = 1;
   std::vector<Delaunay::Cell_handle> bucket_cells_;
+  std::vector<double> bucket_lower_bounds_;
 };
 
 }  // namespace fcm

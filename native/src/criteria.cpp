@@ -131,8 +131,10 @@ bool SizeField::field_exceeded(const Point* corners, int count) const {
   for (int a = 0; a < count; ++a)
     for (int b = a + 1; b < count; ++b) {
       double length2 = CGAL::squared_distance(corners[a], corners[b]);
-      if (length2 > smallest2 && length2 > CGAL::square(kTolerance * at(CGAL::midpoint(corners[a], corners[b]))))
-        return true;
+      if (length2 <= smallest2) continue;
+      const Point midpoint = CGAL::midpoint(corners[a], corners[b]);
+      if (length2 <= CGAL::square(background_->lower_bound(midpoint))) continue;  // no walk needed
+      if (length2 > CGAL::square(kTolerance * background_->at(midpoint))) return true;
     }
   return false;
 }
