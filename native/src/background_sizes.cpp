@@ -84,19 +84,27 @@ void BackgroundSizes::bound_buckets() {
           bound = std::min(bound, smallest);
         }
   }
+  // Which bucket corners (an (n + 1)^3 lattice, each located once) lie inside the hull.
+  const int m = n + 1;
+  std::vector<char> corner_inside(static_cast<std::size_t>(m) * m * m);
+  Delaunay::Cell_handle previous;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k < m; ++k) {
+        auto lattice = [&](int axis, int index) {
+          return box_.min(axis) + (box_.max(axis) - box_.min(axis)) * index / n;
+        };
+        previous = triangulation_.locate(Point(lattice(0, i), lattice(1, j), lattice(2, k)), previous);
+        corner_inside[(static_cast<std::size_t>(i) * m + j) * m + k] = !triangulation_.is_infinite(previous);
+      }
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        bool inside = true;
-        for (int corner = 0; corner < 8 && inside; ++corner) {
-          int at_index[3] = {i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1)};
-          double c[3];
-          for (int axis = 0; axis < 3; ++axis)
-            c[axis] = box_.min(axis) + (box_.max(axis) - box_.min(axis)) * at_index[axis] / n;
-          inside = !triangulation_.is_infinite(triangulation_.locate(Point(c[0], c[1], c[2])));
+      for (int k = 0; k < n; ++k)
+        for (int corner = 0; corner < 8; ++corner) {
+          std::size_t at = (static_cast<std::size_t>(i + (corner & 1)) * m + j + ((corner >> 1) & 1)) * m + k +
+                           ((corner >> 2) & 1);
+          if (!corner_inside[at]) bucket_lower_bounds_[(static_cast<std::size_t>(i) * n + j) * n + k] = 0;
         }
-        if (!inside) bucket_lower_bounds_[(static_cast<std::size_t>(i) * n + j) * n + k] = 0;
-      }
 }
 
 double BackgroundSizes::lower_bound(const Point& x) const {
