@@ -15,6 +15,8 @@ from .core.errors import (  # noqa: F401  (the public error types)
     MeshingLimitError,
 )
 
+from .core.size_field import write_size_field  # noqa: F401  (samples a size function into a file)
+
 __version__ = "0.1.0"
 _APP_API = ("make_mesh", "make_mesh_object", "remesh", "add_to_analysis", "quality_of", "prepare_mesh",
             "compute_mesh", "store_mesh", "parameters_of")

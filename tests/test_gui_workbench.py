@@ -180,7 +180,7 @@ def test_anisotropic_command_and_apply_mesh_along_the_metric(gui_run):
                   "anisotropic: panel summary shows the measures in the metric",
                   "anisotropic: quality report shows the measures in the metric",
                   "anisotropic: the block mesh is the analysis's mesh again",
-                  "anisotropic: metric inputs hidden for the interleaved mesher",
+                  "anisotropic: metric inputs hidden, the size field shown for the interleaved mesher",
                   "anisotropic: metric inputs shown, sizes along X, Y, Z",
                   "anisotropic: Cancel leaves the mesh object as it was")
 

@@ -3,8 +3,8 @@ computed on isotropic meshes of ours (the interleaved mesher, tet10) and on anis
 adapted from a CalculiX result (app/adaptation_loop.adapt_to_result), all solved by CalculiX 2.20.
 
     /usr/bin/python3 bench/aniso/plate_adapt.py [--iso 8,6,5,4,3,2.5,2] [--reference 1.5] [--adapt 8]
-        [--error 0.1,0.05] [--seeds 0] [--cycles 2] [--out bench/aniso/results]
-        [--reference-from FILE.json]
+        [--error 0.1,0.05] [--seeds 0] [--cycles 2] [--graded 1.5,1,0.75] [--growth 0.3]
+        [--out bench/aniso/results] [--reference-from FILE.json]
 
 The plate is 100 x 40 x 3 mm with a hole of radius 8 at its centre, steel (E 210 GPa, nu 0.3).
 The face x = 0 is held in x only and two of its corners in y and z (no rigid motion, no clamping
@@ -21,10 +21,16 @@ away from the hole the stress is uniform and the adapted mesh is as coarse as th
 never have half the nodes of the isotropic mesh at 4). Each error runs once per `--seeds` seed,
 which shows how often the anisotropic mesher meshes the part. An adaptation is compared by its
 last cycle's mesh; it counts as meshed when every cycle meshed.
+
+"isotropic graded" rows (--graded) are what a size field gives without anisotropy: the
+interleaved mesher with max_size `--adapt` and a size field (core/size_field.py) of the given
+size at the hole, growing by `--growth` mm per mm away from it; they are measured against the
+uniform isotropic meshes as the adapted ones are.
 """
 import argparse
 import json
 import os
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -119,6 +125,27 @@ def isotropic_run(size):
     return entry
 
 
+def graded_run(size, hole_size, growth):
+    """The isotropic mesh at max_size `size` refined toward the hole by a size field."""
+    doc, analysis, plate = plate_document()
+    centre = (LENGTH / 2, WIDTH / 2)
+
+    def size_at(x, y, z):
+        distance = max(0.0, ((x - centre[0]) ** 2 + (y - centre[1]) ** 2) ** 0.5 - HOLE_RADIUS)
+        return min(size, hole_size + growth * distance)
+
+    os.makedirs(SCRATCH, exist_ok=True)
+    started = time.monotonic()
+    sol = freecad_mesher.write_size_field(size_at, plate, f"{SCRATCH}/graded_{hole_size:g}.sol")
+    mesh = freecad_mesher.make_mesh(doc, plate, max_size=size, analysis=analysis, size_field=sol)
+    meshed = time.monotonic()
+    result = run_static_analysis(analysis, f"{SCRATCH}/graded_{hole_size:g}")
+    entry = row(f"isotropic graded, {hole_size:g} at the hole, growth {growth:g}", size, mesh, result,
+                meshed - started, time.monotonic() - meshed)
+    FreeCAD.closeDocument(doc.Name)
+    return entry
+
+
 def adapted_runs(size, relative_error, seed, cycles):
     """The anisotropic rows of one adaptation. Its isotropic start is the mesh at `size` (with the
     seed given), which is the --iso row of that size when --iso lists it (the defaults do: 8)."""
@@ -153,6 +180,8 @@ def main():
     parser.add_argument("--seeds", default="0", help="mesher seeds, one adaptation each per error")
     parser.add_argument("--cycles", type=int, default=2,
                         help="anisotropic remeshings per adaptation, each from the last result")
+    parser.add_argument("--graded", default="", help="hole sizes (mm) of isotropic meshes graded by a size field")
+    parser.add_argument("--growth", type=float, default=0.3, help="size growth (mm per mm) of the graded meshes")
     parser.add_argument("--out", default=str(HERE / "results"))
     arguments = parser.parse_args()
 
@@ -166,20 +195,22 @@ def main():
     isotropic_rows = list(rows)  # not the reference: its error is 0 by definition
     adaptations = [(float(e), int(seed)) for e in arguments.error.split(",") if e
                    for seed in arguments.seeds.split(",") if seed] if arguments.adapt > 0 else []
+    compared = [graded_run(arguments.adapt, float(h), arguments.growth) for h in arguments.graded.split(",") if h]
     for relative_error, seed in adaptations:
-        for entry in adapted_runs(arguments.adapt, relative_error, seed, arguments.cycles):
-            if "failed" not in entry:
-                entry["error_pct"] = _error_pct(entry, reference)
-                match = isotropic_match(entry, isotropic_rows)
-                entry["isotropic_match"] = match and {"size": match["size"], "nodes": match["nodes"]}
-            rows.append(entry)
+        compared += adapted_runs(arguments.adapt, relative_error, seed, arguments.cycles)
+    for entry in compared:
+        if "failed" not in entry:
+            entry["error_pct"] = _error_pct(entry, reference)
+            match = isotropic_match(entry, isotropic_rows)
+            entry["isotropic_match"] = match and {"size": match["size"], "nodes": match["nodes"]}
+        rows.append(entry)
     table = _table(rows, reference)
     print(table)
     out = Path(arguments.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "plate_adapt.json").write_text(json.dumps({"rows": rows, "reference": reference}, indent=1))
     (out / "plate_adapt.md").write_text(
-        f"`/usr/bin/python3 bench/aniso/plate_adapt.py {' '.join(sys.argv[1:])}`\n\n{table}\n")
+        f"`/usr/bin/python3 bench/aniso/plate_adapt.py {shlex.join(sys.argv[1:])}`\n\n{table}\n")
 
 
 def _error_pct(entry, reference):

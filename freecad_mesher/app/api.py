@@ -9,7 +9,8 @@ from ..core.parameters import MeshParameters
 from .adaptation import ResultMetric, result_metric
 from .femmesh_quality import femmesh_quality
 from .femmesh_writer import build_femmesh
-from .mesh_object import create_mesh_object, is_interleaved_mesh, metric_argument, store_algorithm
+from .mesh_object import (create_mesh_object, interleaved_size_field, is_interleaved_mesh, metric_argument,
+                          store_algorithm)
 from .mesh_regions import add_edge_and_vertex_groups, group_plan, local_sizes_of, named_groups_of
 from . import preferences
 from .pipeline import mesh_shape
@@ -24,13 +25,14 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     max_size is a length in mm, or a string or Quantity with units ("5 mm"). Further criteria:
     min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
     time_limit_s, memory_limit_mb, local_sizes=[("Solid", 2, 1.5), ("Face", 3, "0.5 mm")],
-    fragment_overlaps (see README). algorithm="anisotropic" meshes with the star-set mesher,
+    size_field (a MEDIT .sol file of sizes, see core/size_field.py), fragment_overlaps (see README). algorithm="anisotropic" meshes with the star-set mesher,
     whose sizes come from `metric` (a 3x3 tensor in mm^-2, a MEDIT .sol file, see
     core/metric.py; or a FEM result object or app/adaptation.ResultMetric, whose field the
     metric follows, with sizes in [min_size, max_size]). On failure MeshingError is raised and the document is left as it was.
     """
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
+    _size_field_file(parameters.size_field)  # one the document cannot keep fails before meshing
     shape = _shape_of(part_obj)
     metric = _checked_metric(algorithm, metric)
     volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None,
@@ -52,6 +54,7 @@ def make_mesh_object(doc, part_obj, max_size, element_order="2nd", algorithm="in
     """Create the mesh object with validated parameters, without meshing (remesh meshes it)."""
     parameters = MeshParameters.from_kwargs(
         _millimetres("max_size", max_size), element_order, **_lengths_in_mm(criteria))
+    _size_field_file(parameters.size_field)
     _shape_of(part_obj)
     return _new_mesh_object(doc, part_obj, parameters, algorithm, _checked_metric(algorithm, metric))
 
@@ -115,6 +118,7 @@ def parameters_of(mesh_obj):
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
         local_sizes=local_sizes_of(mesh_obj),
+        size_field=interleaved_size_field(mesh_obj.Algorithm, mesh_obj.SizeFieldFile),
     )
 
 
@@ -156,8 +160,10 @@ def _new_mesh_object(doc, part_obj, parameters, algorithm, metric):
 
 def _store_parameters(obj, parameters):
     # A default that follows max_size is stored as 0 ("auto"), so it keeps following MaxSize.
-    defaults = MeshParameters(max_size=parameters.max_size, local_sizes=parameters.local_sizes)
+    defaults = MeshParameters(max_size=parameters.max_size, local_sizes=parameters.local_sizes,
+                              size_field=parameters.size_field)
     obj.MaxSize = parameters.max_size
+    obj.SizeFieldFile = _size_field_file(parameters.size_field)
     obj.MinSize = 0.0 if parameters.min_size == defaults.min_size else parameters.min_size
     obj.FacetDistance = (0.0 if parameters.facet_distance == defaults.facet_distance
                          else parameters.facet_distance)
@@ -198,6 +204,19 @@ def _mesher_metric(metric, parameters):
     if isinstance(metric, ResultMetric):
         return metric.metric_field(parameters.max_size, parameters.min_size)
     return metric
+
+
+def _size_field_file(size_field):
+    """The .sol path the mesh object keeps for `size_field` ("" for none); a field that is no
+    file is refused by name, since the document could not mesh it again."""
+    if size_field is None:
+        return ""
+    if getattr(size_field, "path", None) is None:
+        raise InvalidParameterError(
+            "a size field given as a function cannot be kept in the document: sample it into a "
+            "MEDIT .sol file with freecad_mesher.write_size_field(function, part, path) and pass "
+            "the path (pipeline.mesh_shape takes the function itself)")
+    return size_field.path
 
 
 def _shape_of(part_obj):

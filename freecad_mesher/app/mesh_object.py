@@ -9,6 +9,8 @@ edges, vertices or solids) and `MeshGroupList` (ObjectsFem.makeMeshGroup objects
 faces or solids). Both makeMeshRegion and makeMeshGroup, in 0.20 as in 1.0 and 1.1, append to
 exactly these App::PropertyLinkList properties of the base mesh, so they accept our object.
 
+The interleaved mesher also reads `SizeFieldFile`: an optional MEDIT .sol of sizes (core/size_field.py).
+
 The anisotropic mesher reads `Algorithm` and the metric: `MetricSource` chooses one of
 - "Constant sizes": `MetricSizes` (h_x, h_y, h_z in mm along the part's X, Y, Z axes), the metric
   M = diag(1/h_x^2, 1/h_y^2, 1/h_z^2) in mm^-2; a rotated constant metric is given as a .sol file;
@@ -92,6 +94,9 @@ class InterleavedMeshProxy(StatelessProxy):
         add("App::PropertyFloat", "RadiusEdgeRatio", "Mesher",
             "Tetrahedron circumradius over shortest edge, at least 1", 2.0)
         add("App::PropertyInteger", "Seed", "Mesher", "Seed of every random choice (same seed, same mesh)", 0)
+        add("App::PropertyFile", "SizeFieldFile", "Mesher",
+            "Optional MEDIT .sol file of sizes (mm) at the vertices of the .mesh file of the same name "
+            "beside it: the interleaved mesher keeps edges below it too (freecad_mesher.write_size_field)", "")
 
         def add_choice(name, group, tooltip, choices, value=None):
             if name not in obj.PropertiesList:
@@ -180,6 +185,12 @@ def metric_from(label, source, sizes, path, result, relative_error=DEFAULT_RELAT
 def sizes_to_tensor(sizes):
     """Metric tensor (mm^-2) whose unit edges are `sizes` (mm) long along X, Y and Z."""
     return [[1.0 / sizes[row] ** 2 if row == column else 0.0 for column in range(3)] for row in range(3)]
+
+
+def interleaved_size_field(algorithm, size_field_file):
+    """The size field argument of an object's `SizeFieldFile`: None for none, and for the
+    anisotropic mesher, whose sizes come from the metric (the file stays for a switch back)."""
+    return (size_field_file or None) if algorithm != "Anisotropic" else None
 
 
 def store_algorithm(obj, algorithm, metric=None):

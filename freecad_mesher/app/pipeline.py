@@ -2,6 +2,7 @@
 
 inventory -> tagged tessellation -> fcm-tet subprocess -> snapping and curving -> VolumeMesh
 """
+import dataclasses
 import os
 import tempfile
 
@@ -30,12 +31,14 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     """
     report = progress or (lambda *args: None)
     field = metric_field_from(metric) if metric is not None else None  # a bad metric fails first
-    if field is not None and parameters.local_sizes:
+    if field is not None and (parameters.local_sizes or parameters.size_field is not None):
+        what = "local sizes (mesh regions) apply" if parameters.local_sizes else "a size field applies"
         raise InvalidParameterError(
-            "local sizes (mesh regions) apply to the interleaved mesher; the anisotropic mesher "
-            "takes its sizes from the metric: put the local size into the metric field instead")
+            f"{what} to the interleaved mesher; the anisotropic mesher takes its sizes "
+            f"from the metric: put the sizes into the metric field instead")
     report("inventory", 0, 1, "reading the B-rep")
     inventory = take_inventory(shape, parameters.fragment_overlaps)
+    parameters = _with_sampled_size_field(parameters, inventory)
     check_shape(inventory, parameters)
     if field is not None and len(inventory.solids) > 1:
         raise InvalidParameterError(
@@ -74,6 +77,20 @@ def meshed_local_sizes(inventory, local_sizes):
     return meshed
 
 
+def _with_sampled_size_field(parameters, inventory):
+    """`parameters` with a size function sampled over the part (a file's field is already
+    sampled); a min_size left to its default then follows the field's smallest size too."""
+    if parameters.size_field is None:
+        return parameters
+    box = inventory.source.BoundBox
+    sampled = parameters.size_field.sampled((box.XMin, box.YMin, box.ZMin), (box.XMax, box.YMax, box.ZMax))
+    if sampled is parameters.size_field:
+        return parameters
+    default_min_size = parameters.min_size == parameters.finest_size / 50.0
+    return dataclasses.replace(parameters, size_field=sampled,
+                               min_size=None if default_min_size else parameters.min_size)
+
+
 def _finer_solids(inventory, local_sizes):
     """(name, volume, size) of each meshed solid with a local size below max_size."""
     sizes = {}
@@ -91,6 +108,8 @@ def isotropic_call(folder, local_sizes, parameters, executable):
         with open(sizes_path, "w", encoding="ascii") as out:
             out.writelines(f"{kind} {number} {size!r}\n" for kind, number, size in local_sizes)
         arguments += ["--local-sizes", sizes_path]
+    if parameters.size_field is not None:
+        arguments += parameters.size_field.native_arguments(folder)
     return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
 
 

@@ -22,10 +22,10 @@ tensor. The measures are DESIGN.md section 7's (UGAWG): metric edge length, shar
 import math
 import os
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
+from . import background
 from .errors import InvalidParameterError
 from .medit import MeditMesh, read_mesh, write_mesh
 
@@ -150,18 +150,14 @@ class CallableMetric(MetricField):
         self.divisions = divisions
 
     def at(self, points):
-        values = []
-        for x, y, z in np.asarray(points, dtype=float):
-            try:
-                values.append(np.asarray(self.function(float(x), float(y), float(z)), dtype=float))
-            except Exception as error:  # the user's function: report where it failed
+        def matrix(value, at):
+            value = np.asarray(value, dtype=float)
+            if value.shape != (3, 3):
                 raise InvalidParameterError(
-                    f"the metric function failed at ({x:g}, {y:g}, {z:g}): {error}") from None
-            if values[-1].shape != (3, 3):
-                raise InvalidParameterError(
-                    f"the metric function must return a 3x3 matrix, got shape {values[-1].shape} "
-                    f"at ({x:g}, {y:g}, {z:g})")
-        return np.array(values).reshape(-1, 3, 3)
+                    f"the metric function must return a 3x3 matrix, got shape {value.shape} at {at}")
+            return value
+
+        return np.array(background.values_of_function(self.function, points, "metric function", matrix)).reshape(-1, 3, 3)
 
     def background(self, box_min, box_max, divisions=None):
         return sampled_on_grid(self, box_min, box_max, divisions or self.divisions)
@@ -201,37 +197,15 @@ class BackgroundMetric(MetricField):
 
     @classmethod
     def read(cls, sol_path, mesh_path=None):
-        sol_path = Path(sol_path)
-        mesh_path = Path(mesh_path) if mesh_path else sol_path.with_suffix(".mesh")
-        if not mesh_path.is_file():
-            raise InvalidParameterError(
-                f"the metric file {sol_path} needs its background mesh {mesh_path}, which does not exist")
-        mesh = read_mesh(str(mesh_path))
+        mesh = read_mesh(str(mesh_path or background.background_mesh_path(sol_path, "metric")))
         return cls(mesh.vertices, mesh.tetrahedra, read_sol(sol_path, len(mesh.vertices)))
 
 
 def sampled_on_grid(field, box_min, box_max, divisions=None):
-    """The field sampled at the vertices of a box grid (6 Kuhn tets per cell) slightly larger
-    than [box_min, box_max]; `divisions` (nx, ny, nz) defaults to 16 per axis."""
-    box_min, box_max = np.asarray(box_min, dtype=float), np.asarray(box_max, dtype=float)
-    margin = 1e-6 * np.linalg.norm(box_max - box_min)
-    low, high = box_min - margin, box_max + margin
-    n = np.array(divisions if divisions is not None else (16, 16, 16), dtype=np.int64)
-    if n.shape != (3,) or np.any(n < 1):
-        raise InvalidParameterError(f"grid divisions must be three positive integers, got {divisions!r}")
-    axes = [np.linspace(low[i], high[i], n[i] + 1) for i in range(3)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    index = np.arange(len(grid)).reshape(n[0] + 1, n[1] + 1, n[2] + 1)
-    corners = [index[i:n[0] + i, j:n[1] + j, k:n[2] + k].ravel()
-               for i in (0, 1) for j in (0, 1) for k in (0, 1)]  # corner (i,j,k) -> 4i+2j+k
-    kuhn = [(0, 4, 6, 7), (0, 4, 5, 7), (0, 2, 6, 7), (0, 2, 3, 7), (0, 1, 5, 7), (0, 1, 3, 7)]
-    tets = np.concatenate([np.stack([corners[a], corners[b], corners[c], corners[d]], axis=1)
-                           for a, b, c, d in kuhn])
-    volumes = np.einsum("ij,ij->i", np.cross(grid[tets[:, 1]] - grid[tets[:, 0]],
-                                             grid[tets[:, 2]] - grid[tets[:, 0]]),
-                        grid[tets[:, 3]] - grid[tets[:, 0]])
-    tets[volumes < 0] = tets[volumes < 0][:, [0, 2, 1, 3]]
-    return BackgroundMetric(grid, tets, field.at(grid))
+    """The field sampled at the vertices of a box grid (core/background.py) slightly larger than
+    [box_min, box_max]; `divisions` (nx, ny, nz) defaults to 16 per axis."""
+    points, tets = background.box_grid(box_min, box_max, divisions if divisions is not None else (16, 16, 16))
+    return BackgroundMetric(points, tets, field.at(points))
 
 
 def metric_field_from(metric):
@@ -239,12 +213,7 @@ def metric_field_from(metric):
     if isinstance(metric, MetricField):
         return metric
     if isinstance(metric, (str, os.PathLike)):
-        path = Path(metric)
-        if path.suffix != ".sol":
-            raise InvalidParameterError(f"a metric file must be a MEDIT .sol file, got {path}")
-        if not path.is_file():
-            raise InvalidParameterError(f"the metric file {path} does not exist")
-        return BackgroundMetric.read(path)
+        return BackgroundMetric.read(background.existing_sol_path(metric, "metric"))
     if callable(metric):
         return CallableMetric(metric)
     if metric is None:
@@ -260,37 +229,14 @@ _FILE_ORDER = ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2))  # m11 m12 m22 m1
 
 def write_sol(path, tensors):
     tensors = np.asarray(tensors, dtype=float).reshape(-1, 3, 3)
-    rows = np.stack([tensors[:, i, j] for i, j in _FILE_ORDER], axis=1)
-    with open(path, "w", encoding="ascii") as out:
-        out.write(f"MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n{len(rows)}\n1 3\n")
-        np.savetxt(out, rows, fmt="%.17g")
-        out.write("End\n")
+    background.write_sol(path, np.stack([tensors[:, i, j] for i, j in _FILE_ORDER], axis=1),
+                         background.SYMMETRIC_TENSOR)
 
 
 def read_sol(path, vertex_count=None):
     """(n, 3, 3) tensors of a SolAtVertices file; InvalidParameterError names what is wrong."""
-    try:
-        tokens = Path(path).read_text(encoding="ascii").split()
-    except (OSError, UnicodeDecodeError) as error:
-        raise InvalidParameterError(f"cannot read the metric file {path}: {error}") from None
-    if "SolAtVertices" not in tokens:
-        raise InvalidParameterError(f"the metric file {path} has no SolAtVertices section")
-    at = tokens.index("SolAtVertices")
-    try:
-        count, fields, kind = (int(t) for t in tokens[at + 1:at + 4])
-        values = np.array(tokens[at + 4:at + 4 + 6 * count], dtype=float)
-    except ValueError:
-        raise InvalidParameterError(f"the metric file {path} has a malformed SolAtVertices section") from None
-    if (fields, kind) != (1, 3):
-        raise InvalidParameterError(
-            f"the metric file {path} must hold one symmetric tensor per vertex (\"1 3\"), got \"{fields} {kind}\"")
-    if len(values) != 6 * count:
-        raise InvalidParameterError(f"the metric file {path} is truncated ({len(values) // 6} of {count} tensors)")
-    if vertex_count is not None and count != vertex_count:
-        raise InvalidParameterError(
-            f"the metric file {path} holds {count} tensors but its background mesh has {vertex_count} vertices")
-    rows = values.reshape(count, 6)
-    tensors = np.empty((count, 3, 3))
+    rows = background.read_sol(path, background.SYMMETRIC_TENSOR, vertex_count, "metric")
+    tensors = np.empty((len(rows), 3, 3))
     for column, (i, j) in enumerate(_FILE_ORDER):
         tensors[:, i, j] = tensors[:, j, i] = rows[:, column]
     return check_tensors(tensors, f"metric file {path}:")

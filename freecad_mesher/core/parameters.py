@@ -8,6 +8,7 @@ from dataclasses import dataclass, fields
 from typing import Optional
 
 from .errors import InvalidParameterError
+from .size_field import size_field_from
 
 ELEMENT_ORDERS = ("1st", "2nd")
 LOCAL_SIZE_KINDS = ("Solid", "Face", "Edge", "Vertex")
@@ -34,10 +35,15 @@ class MeshParameters:
     local_sizes: tuple = ()
     # Mesh overlapping solids as the fragments of their general fuse instead of refusing them.
     fragment_overlaps: bool = False
+    # A size that varies in space (core/size_field.py): a .sol file of sizes, f(x, y, z) -> mm or
+    # a SizeField; the smaller of it and max_size / the regions applies at every point.
+    size_field: object = None
 
     def __post_init__(self):
         self.max_size = _positive_length("max_size", self.max_size)
         self.local_sizes = tuple(_local_size(entry) for entry in self.local_sizes)
+        if self.size_field is not None:
+            self.size_field = size_field_from(self.size_field)
         if not isinstance(self.fragment_overlaps, bool):
             raise InvalidParameterError(
                 f"fragment_overlaps must be True or False, got {self.fragment_overlaps!r}")
@@ -88,12 +94,17 @@ class MeshParameters:
 
     @property
     def finest_size(self):
-        """The smallest size asked for anywhere: max_size or a smaller local size."""
-        return min([self.max_size] + [size for _, _, size in self.local_sizes])
+        """The smallest size asked for anywhere: max_size, a smaller local size or the size
+        field's smallest (once sampled: a function's is known only over the part)."""
+        field_smallest = getattr(self.size_field, "smallest", None)
+        return min([self.max_size] + [size for _, _, size in self.local_sizes]
+                   + ([field_smallest] if field_smallest is not None else []))
 
     def estimated_tets(self, volume, size=None):
-        regular_tet_volume = (size or self.max_size) ** 3 / (6.0 * math.sqrt(2.0))
-        return _TETS_PER_REGULAR_TET * volume / regular_tet_volume
+        size = size or self.max_size
+        inverse_cube = (self.size_field.mean_inverse_cube(size) if hasattr(self.size_field, "mean_inverse_cube")
+                        else size ** -3.0)
+        return _TETS_PER_REGULAR_TET * volume * 6.0 * math.sqrt(2.0) * inverse_cube
 
     def check_size_for(self, volume, regions=()):
         """Refuse, before any work, a size that would ask for more tets than max_tets.
@@ -102,10 +113,14 @@ class MeshParameters:
         estimate = self.estimated_tets(coarse) + sum(self.estimated_tets(part, size) for _, part, size in regions)
         if estimate > self.max_tets:
             finer = "".join(f", {name} at {size:g}" for name, _, size in regions)
+            larger = "a larger max_size"
+            if hasattr(self.size_field, "smallest"):
+                finer += f", the size field (down to {self.size_field.smallest:g})"
+                larger = "larger sizes"
             raise InvalidParameterError(
                 f"max_size {self.max_size:g}{finer} on a volume of {volume:g} would give about "
                 f"{estimate:.3g} tetrahedra, more than max_tets = {self.max_tets}; "
-                f"choose a larger max_size or raise max_tets"
+                f"choose {larger} or raise max_tets"
             )
 
     def native_arguments(self):

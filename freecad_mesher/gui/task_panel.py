@@ -41,6 +41,7 @@ _FIELDS = (
     ("RadiusEdgeRatio", "radius_edge_ratio", "float"),
     ("ElementOrder", "element_order", "choice"),
     ("Seed", "seed", "int"),
+    ("SizeFieldFile", "size_field_file", "text"),
     ("MetricSource", "metric_source", "choice"),
     ("MetricSizes", "metric_size", "vector"),
     ("MetricFile", "metric_file", "text"),
@@ -80,7 +81,10 @@ class MeshTaskPanel:
         self.form.part_label.setText(f"Part: {shape.Label if shape is not None else '(none)'}")
         self.form.algorithm.currentIndexChanged.connect(self.show_mode)
         self.form.metric_source.currentIndexChanged.connect(self.show_mode)
-        self.form.metric_file_button.clicked.connect(self.choose_metric_file)
+        self.form.metric_file_button.clicked.connect(
+            lambda: self.choose_sol_file(self.form.metric_file, "MEDIT metric file"))
+        self.form.size_field_file_button.clicked.connect(
+            lambda: self.choose_sol_file(self.form.size_field_file, "MEDIT size field file"))
         self.fill_results()
         self.load_properties()
         self.show_mode()
@@ -185,7 +189,8 @@ class MeshTaskPanel:
             max_size=values["MaxSize"], element_order=values["ElementOrder"],
             min_size=values["MinSize"] or None, facet_distance=values["FacetDistance"] or None,
             facet_radius_edge=values["FacetRadiusEdge"], radius_edge_ratio=values["RadiusEdgeRatio"],
-            seed=values["Seed"])
+            seed=values["Seed"],
+            size_field=mesh_object.interleaved_size_field(values["Algorithm"], values["SizeFieldFile"]))
         if values["Algorithm"] == "Anisotropic":
             mesh_object.metric_from(self.obj.Label, values["MetricSource"], values["MetricSizes"],
                                     values["MetricFile"], values["MetricResult"], values["MetricTargetError"],
@@ -209,6 +214,8 @@ class MeshTaskPanel:
         anisotropic_mode = self.form.algorithm.currentText() == "Anisotropic"
         self.form.setWindowTitle("Anisotropic mesh" if anisotropic_mode else "Interleaved Delaunay mesh")
         self.form.metric_group.setVisible(anisotropic_mode)
+        for name in ("size_field_file", "size_field_file_button", "size_field_file_label"):
+            getattr(self.form, name).setVisible(not anisotropic_mode)  # the metric gives its sizes
         source = self.form.metric_source.currentText()
         for widget_source, names in _METRIC_WIDGETS.items():
             for name in names:
@@ -216,11 +223,10 @@ class MeshTaskPanel:
                     if widget is not None:
                         widget.setVisible(widget_source == source)
 
-    def choose_metric_file(self):
-        path, _ = QtGui.QFileDialog.getOpenFileName(
-            self.form, "MEDIT metric file", self.form.metric_file.text(), "MEDIT solution (*.sol *.solb)")
+    def choose_sol_file(self, line_edit, title):
+        path, _ = QtGui.QFileDialog.getOpenFileName(self.form, title, line_edit.text(), "MEDIT solution (*.sol)")
         if path:
-            self.form.metric_file.setText(path)
+            line_edit.setText(path)
 
     def changed_values(self):
         """{property: value} of the widgets that differ from the object, validated first."""

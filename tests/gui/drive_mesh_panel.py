@@ -341,7 +341,9 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     double_click_tree_item(window, mesh.Label)
     panel = wait_for_panel(driver, window)
     metric_group = panel.findChild(QtGui.QGroupBox, "metric_group")
-    driver.check("anisotropic: metric inputs hidden for the interleaved mesher", not metric_group.isVisible())
+    size_field = panel.findChild(QtGui.QLineEdit, "size_field_file")
+    driver.check("anisotropic: metric inputs hidden, the size field shown for the interleaved mesher",
+                 not metric_group.isVisible() and size_field.isVisible())
     algorithm = panel.findChild(QtGui.QComboBox, "algorithm")
     algorithm.setCurrentIndex(algorithm.findText("Anisotropic"))
     for axis, size in zip("xyz", ("2 mm", "2 mm", "0.5 mm")):
@@ -350,7 +352,8 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     driver.check("anisotropic: metric inputs shown, sizes along X, Y, Z",
                  metric_group.isVisible()
                  and panel.findChild(QtGui.QAbstractSpinBox, "metric_size_z").isVisible()
-                 and not panel.findChild(QtGui.QLineEdit, "metric_file").isVisible())
+                 and not panel.findChild(QtGui.QLineEdit, "metric_file").isVisible()
+                 and not size_field.isVisible())
     task_button(window, Buttons.Cancel).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
     driver.check("anisotropic: Cancel leaves the mesh object as it was",
