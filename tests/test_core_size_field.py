@@ -8,7 +8,7 @@ from freecad_mesher.core.errors import InvalidParameterError
 from freecad_mesher.core.metric import write_sol as write_tensor_sol
 from freecad_mesher.core.parameters import MeshParameters
 from freecad_mesher.core.size_field import (BackgroundSizes, CallableSizes, cubic_divisions,
-                                            size_field_from)
+                                            size_field_from, write_size_field)
 
 
 def sizes_file(tmp_path, size_at, divisions=(2, 2, 2), name="sizes"):
@@ -75,3 +75,33 @@ def test_min_size_default_follows_the_field_and_the_guard_counts_it(tmp_path):
     fine = sizes_file(tmp_path, lambda x, y, z: 1e-3, name="fine")
     with pytest.raises(InvalidParameterError, match=r"the size field \(down to 0.001\).*choose larger sizes"):
         MeshParameters(max_size=4.0, size_field=fine).check_size_for(1000.0)
+
+
+def test_an_mmg_background_with_other_sections_is_read(tmp_path):
+    (tmp_path / "mmg.mesh").write_text(
+        "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 1\n1 0 0 1\n0 1 0 1\n0 0 1 1\n"
+        "RequiredVertices\n1\n1\nTetrahedra\n1\n1 2 3 4 0\nRidges\n0\nEnd\n")
+    background.write_sol(tmp_path / "mmg.sol", [1.0, 2.0, 3.0, 4.0], background.SCALAR)
+    field = size_field_from(tmp_path / "mmg.sol")
+    assert field.tetrahedra.tolist() == [[0, 1, 2, 3]] and field.sizes.tolist() == [1.0, 2.0, 3.0, 4.0]
+
+
+def test_a_relative_path_is_kept_absolute(tmp_path, monkeypatch):
+    sizes_file(tmp_path, lambda x, y, z: 1.0)
+    monkeypatch.chdir(tmp_path)
+    assert size_field_from("sizes.sol").path == str(tmp_path / "sizes.sol")
+
+
+def test_write_size_field_wants_a_sol_path(tmp_path):
+    with pytest.raises(InvalidParameterError, match="must be a MEDIT .sol file"):
+        write_size_field(lambda x, y, z: 1.0, None, tmp_path / "sizes.mesh")
+
+
+def test_the_guard_weights_a_background_by_its_tets_not_its_vertices():
+    """An adapted background is densest where its sizes are small: samples outside every tet
+    (here 100 at 0.1 mm) must not count."""
+    points, tets = background.box_grid((0, 0, 0), (10, 10, 10), (1, 1, 1))
+    crowd = np.full((100, 3), 5.0)
+    field = BackgroundSizes(np.vstack([points, crowd]), tets, np.r_[np.ones(len(points)), np.full(100, 0.1)])
+    assert field.mean_inverse_cube(4.0) == pytest.approx(1.0)
+    assert field.mean_inverse_cube(4.0, (np.full(3, -1.0), np.full(3, 11.0))) == pytest.approx(1.0)

@@ -4,6 +4,7 @@ that are refused without touching the document."""
 import numpy as np
 import pytest
 
+import FreeCAD
 import Part
 
 import freecad_mesher
@@ -37,16 +38,17 @@ def graded_and_uniform():
     return graded_mesh, uniform_mesh
 
 
-def test_tets_follow_the_function(graded_and_uniform):
+def test_every_edge_follows_the_function_at_its_midpoint(graded_and_uniform):
     mesh, _ = graded_and_uniform
     nodes, tets = np.asarray(mesh.nodes), np.asarray(mesh.volumes)
-    longest = longest_edges(nodes, tets)
-    x = nodes[tets][:, :, 0]
-    near_end, far = x.max(axis=1) < 2.0, x.min(axis=1) > 25.0
-    # The field is 1.0-1.3 mm there; the sliver perturbation and the boundary snapping move
-    # vertices a little after refinement.
-    assert longest[near_end].max() < 1.3 * graded(2.0, 0, 0)
-    assert np.median(longest[far]) > 0.5 * MAX_SIZE
+    edges = np.unique(np.sort(tets[:, [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]]].reshape(-1, 2), axis=1), axis=0)
+    lengths = np.linalg.norm(nodes[edges[:, 0]] - nodes[edges[:, 1]], axis=1)
+    wanted = np.array([graded(*p) for p in 0.5 * (nodes[edges[:, 0]] + nodes[edges[:, 1]])])
+    # The mesher bounds each edge by the sampled field at its midpoint (at most the function: it
+    # is concave); 5 % for the snapping and the snap repair, which move vertices afterwards.
+    assert (lengths / wanted).max() <= 1.05
+    far = nodes[tets][:, :, 0].min(axis=1) > 25.0
+    assert np.median(longest_edges(nodes, tets)[far]) > 0.5 * MAX_SIZE
     assert mesh.quality.min_dihedral >= 15.0
 
 
@@ -76,6 +78,13 @@ def test_a_function_is_refused_by_make_mesh_and_the_document_is_untouched(doc):
     with pytest.raises(InvalidParameterError, match="write_size_field"):
         freecad_mesher.make_mesh_object(doc, part, max_size=MAX_SIZE, size_field=graded)
     assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_field_that_misses_the_part_is_refused(tmp_path):
+    far_away = freecad_mesher.write_size_field(graded, Part.makeBox(1, 1, 1, FreeCAD.Vector(1000, 0, 0)),
+                                               tmp_path / "far.sol")
+    with pytest.raises(InvalidParameterError, match=r"do not reach the part .*in mm"):
+        mesh_shape(bar(), MeshParameters(max_size=MAX_SIZE, size_field=far_away))
 
 
 def test_the_anisotropic_mesher_refuses_a_size_field():

@@ -213,9 +213,10 @@ def _size_field_file(size_field):
         return ""
     if getattr(size_field, "path", None) is None:
         raise InvalidParameterError(
-            "a size field given as a function cannot be kept in the document: sample it into a "
-            "MEDIT .sol file with freecad_mesher.write_size_field(function, part, path) and pass "
-            "the path (pipeline.mesh_shape takes the function itself)")
+            "a size field that was not read from a file (a function, or a field built in memory) "
+            "cannot be kept in the document: write it into a MEDIT .sol file (a function with "
+            "freecad_mesher.write_size_field(function, part, path)) and pass the path "
+            "(pipeline.mesh_shape takes the field itself)")
     return size_field.path
 
 

@@ -6,6 +6,8 @@ import dataclasses
 import os
 import tempfile
 
+import numpy as np
+
 from ..core.errors import (InvalidParameterError, MesherCrashedError, MeshingCancelledError,
                            MeshingError)
 from ..core.medit import read_mesh, write_mesh
@@ -47,7 +49,7 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
             f"which keeps the interfaces conforming")
     local_sizes = meshed_local_sizes(inventory, parameters.local_sizes) if field is None else []
     parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
-                              _finer_solids(inventory, local_sizes))
+                              _finer_solids(inventory, local_sizes), _box_of(inventory))
     if field is None:
         def native_call(folder):
             return isotropic_call(folder, local_sizes, parameters, executable)
@@ -82,13 +84,28 @@ def _with_sampled_size_field(parameters, inventory):
     sampled); a min_size left to its default then follows the field's smallest size too."""
     if parameters.size_field is None:
         return parameters
-    box = inventory.source.BoundBox
-    sampled = parameters.size_field.sampled((box.XMin, box.YMin, box.ZMin), (box.XMax, box.YMax, box.ZMax))
+    low, high = _box_of(inventory)
+    sampled = parameters.size_field.sampled(low, high)
+    samples_low, samples_high = sampled.points.min(axis=0), sampled.points.max(axis=0)
+    if np.any(samples_high < low) or np.any(samples_low > high):
+        raise InvalidParameterError(
+            f"the size field's samples ({_box_text(samples_low, samples_high)}) do not reach the part "
+            f"({_box_text(low, high)}): it would give its nearest sample's size everywhere; are its "
+            f"coordinates in mm, in the part's placement?")
     if sampled is parameters.size_field:
         return parameters
     default_min_size = parameters.min_size == parameters.finest_size / 50.0
     return dataclasses.replace(parameters, size_field=sampled,
                                min_size=None if default_min_size else parameters.min_size)
+
+
+def _box_of(inventory):
+    box = inventory.source.BoundBox
+    return np.array([box.XMin, box.YMin, box.ZMin]), np.array([box.XMax, box.YMax, box.ZMax])
+
+
+def _box_text(low, high):
+    return " .. ".join("(" + ", ".join(f"{c:g}" for c in corner) + ")" for corner in (low, high))
 
 
 def _finer_solids(inventory, local_sizes):

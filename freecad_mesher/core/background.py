@@ -105,6 +105,43 @@ def existing_sol_path(value, what="field"):
     return path
 
 
+def read_background_mesh(path, what="field"):
+    """(points, tets) of a MEDIT background mesh: its Vertices and, if it has them, its Tetrahedra
+    (0-based); every other section is skipped, so Mmg's and Gmsh's files (RequiredVertices,
+    Ridges, Hexahedra, ...) are read as fcm-tet and fcm-aniso read them. InvalidParameterError
+    names the file and what is wrong."""
+    try:
+        tokens = Path(path).read_text(encoding="ascii").split()
+    except (OSError, UnicodeDecodeError) as error:
+        raise InvalidParameterError(f"cannot read the {what} background mesh {path}: {error}") from None
+    if "Dimension" in tokens and tokens[tokens.index("Dimension") + 1:][:1] != ["3"]:
+        raise InvalidParameterError(f"the {what} background mesh {path} is not 3D")
+
+    def section(keyword, columns):
+        if keyword not in tokens:
+            return None
+        at = tokens.index(keyword)
+        try:
+            count = int(tokens[at + 1])
+            rows = np.array(tokens[at + 2:at + 2 + count * columns], dtype=float)
+        except (IndexError, ValueError):
+            raise InvalidParameterError(f"the {what} background mesh {path} has a malformed {keyword} section") from None
+        if count < 0 or len(rows) != count * columns:
+            raise InvalidParameterError(f"the {what} background mesh {path} has a truncated {keyword} section")
+        return rows.reshape(count, columns)
+
+    vertices = section("Vertices", 4)
+    if vertices is None or not len(vertices):
+        raise InvalidParameterError(f"the {what} background mesh {path} has no Vertices")
+    if not np.all(np.isfinite(vertices[:, :3])):
+        raise InvalidParameterError(f"the {what} background mesh {path} has non-finite coordinates")
+    tets = section("Tetrahedra", 5)
+    tets = np.zeros((0, 4), dtype=np.int64) if tets is None else tets[:, :4].astype(np.int64) - 1
+    if tets.size and (tets.min() < 0 or tets.max() >= len(vertices)):
+        raise InvalidParameterError(f"the {what} background mesh {path} has tetrahedra with invalid vertex indices")
+    return vertices[:, :3], tets
+
+
 def background_mesh_path(sol_path, what="field"):
     """The background .mesh beside a .sol (same stem); InvalidParameterError if it is missing."""
     mesh_path = Path(sol_path).with_suffix(".mesh")

@@ -27,7 +27,7 @@ import numpy as np
 
 from . import background
 from .errors import InvalidParameterError
-from .medit import MeditMesh, read_mesh, write_mesh
+from .medit import MeditMesh, write_mesh
 
 MAX_ANISOTROPY_RATIO = 1.0e4
 SYMMETRY_TOLERANCE = 1e-9
@@ -197,8 +197,9 @@ class BackgroundMetric(MetricField):
 
     @classmethod
     def read(cls, sol_path, mesh_path=None):
-        mesh = read_mesh(str(mesh_path or background.background_mesh_path(sol_path, "metric")))
-        return cls(mesh.vertices, mesh.tetrahedra, read_sol(sol_path, len(mesh.vertices)))
+        points, tets = background.read_background_mesh(
+            mesh_path or background.background_mesh_path(sol_path, "metric"), "metric")
+        return cls(points, tets, read_sol(sol_path, len(points)))
 
 
 def sampled_on_grid(field, box_min, box_max, divisions=None):

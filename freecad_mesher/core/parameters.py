@@ -100,17 +100,21 @@ class MeshParameters:
         return min([self.max_size] + [size for _, _, size in self.local_sizes]
                    + ([field_smallest] if field_smallest is not None else []))
 
-    def estimated_tets(self, volume, size=None):
+    def estimated_tets(self, volume, size=None, box=None):
+        """Tets of `volume` meshed at `size` (max_size), or finer where the size field asks, over
+        the part's `box` ((min, max) corners) when given."""
         size = size or self.max_size
-        inverse_cube = (self.size_field.mean_inverse_cube(size) if hasattr(self.size_field, "mean_inverse_cube")
+        inverse_cube = (self.size_field.mean_inverse_cube(size, box) if hasattr(self.size_field, "mean_inverse_cube")
                         else size ** -3.0)
         return _TETS_PER_REGULAR_TET * volume * 6.0 * math.sqrt(2.0) * inverse_cube
 
-    def check_size_for(self, volume, regions=()):
+    def check_size_for(self, volume, regions=(), box=None):
         """Refuse, before any work, a size that would ask for more tets than max_tets.
-        regions: (name, volume, size) of parts of `volume` meshed finer (Solid local sizes)."""
+        regions: (name, volume, size) of parts of `volume` meshed finer (Solid local sizes);
+        box: the part's bounding box, over which a size field is averaged."""
         coarse = volume - sum(part for _, part, _ in regions)
-        estimate = self.estimated_tets(coarse) + sum(self.estimated_tets(part, size) for _, part, size in regions)
+        estimate = self.estimated_tets(coarse, box=box) + sum(self.estimated_tets(part, size, box)
+                                                              for _, part, size in regions)
         if estimate > self.max_tets:
             finer = "".join(f", {name} at {size:g}" for name, _, size in regions)
             larger = "a larger max_size"

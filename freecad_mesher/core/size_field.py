@@ -22,7 +22,7 @@ import numpy as np
 
 from . import background
 from .errors import InvalidParameterError
-from .medit import MeditMesh, read_mesh, write_mesh
+from .medit import MeditMesh, write_mesh
 
 # Grid vertices a function is sampled at, about 32 cells along each axis of a cube-like part;
 # the cells are near-cubes, so a long part gets more along its length.
@@ -103,10 +103,23 @@ class BackgroundSizes(SizeField):
         self.write(sol_path, mesh_path, with_tetrahedra=False)
         return ["--size-field", mesh_path, sol_path]
 
-    def mean_inverse_cube(self, cap):
-        """Mean of min(size, cap)^-3 over the background vertices: how many tets per volume the
-        field asks for, relative to a uniform size (the max_tets guard's estimate)."""
-        return float(np.mean(np.minimum(self.sizes, cap) ** -3.0))
+    def mean_inverse_cube(self, cap, box=None):
+        """Mean of min(size, cap)^-3 over the part's `box` ((min, max) corners; None: everywhere):
+        how many tets per volume the field asks for (the max_tets guard's estimate). Weighted by
+        the background's tet volumes when it has tets, since an adapted background is densest
+        where its sizes are small; over its vertices otherwise."""
+        inverse_cubes = np.minimum(self.sizes, cap) ** -3.0
+        low, high = (np.full(3, -np.inf), np.full(3, np.inf)) if box is None else map(np.asarray, box)
+        if len(self.tetrahedra):
+            corners = self.points[self.tetrahedra]
+            centroids = corners.mean(axis=1)
+            inside = np.all((centroids >= low) & (centroids <= high), axis=1)
+            volumes = np.abs(np.einsum("ij,ij->i", np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]),
+                                       corners[:, 3] - corners[:, 0]))[inside]
+            if volumes.sum() > 0:
+                return float(np.dot(volumes, inverse_cubes[self.tetrahedra[inside]].mean(axis=1)) / volumes.sum())
+        inside = np.all((self.points >= low) & (self.points <= high), axis=1)
+        return float(np.mean(inverse_cubes[inside] if inside.any() else inverse_cubes))
 
     def write(self, sol_path, mesh_path=None, with_tetrahedra=True):
         mesh_path = mesh_path or Path(sol_path).with_suffix(".mesh")
@@ -118,9 +131,11 @@ class BackgroundSizes(SizeField):
 
     @classmethod
     def read(cls, sol_path):
-        mesh = read_mesh(str(background.background_mesh_path(sol_path, "size field")))
-        rows = background.read_sol(sol_path, background.SCALAR, len(mesh.vertices), "size field")
-        return cls(mesh.vertices, mesh.tetrahedra, rows[:, 0], f"size field file {sol_path}", str(sol_path))
+        points, tets = background.read_background_mesh(background.background_mesh_path(sol_path, "size field"),
+                                                       "size field")
+        rows = background.read_sol(sol_path, background.SCALAR, len(points), "size field")
+        # Kept absolute: a remesh may run from another working directory.
+        return cls(points, tets, rows[:, 0], f"size field file {sol_path}", str(Path(sol_path).resolve()))
 
 
 def cubic_divisions(box_min, box_max, cells=DEFAULT_GRID_CELLS):
@@ -147,7 +162,9 @@ def write_size_field(function, shape, sol_path, divisions=None):
     """Sample f(x, y, z) -> mm over the bounding box of `shape` (a Part shape, or an object with
     one) into `sol_path` and its background .mesh beside it; returns the .sol path, which
     make_mesh(..., size_field=...) and the mesh object's SizeFieldFile take."""
+    if Path(sol_path).suffix != ".sol":
+        raise InvalidParameterError(f"a size field file must be a MEDIT .sol file, got {sol_path}")
     box = getattr(shape, "Shape", shape).BoundBox
     field = CallableSizes(function, divisions).sampled((box.XMin, box.YMin, box.ZMin), (box.XMax, box.YMax, box.ZMax))
     field.write(str(sol_path))
-    return str(sol_path)
+    return str(Path(sol_path).resolve())
