@@ -3,7 +3,9 @@ beam, clamped at one end, a face load at the other), tet10, solved by CalculiX 2
 and on Gmsh's at several sizes, so that the errors compare at equal node counts.
 
     /usr/bin/python3 bench/cantilever.py [--ours 1000,950,900,880,850] [--gmsh 750,650,600,550,500,450]
-        [--ours-region 1300,1200,1100,1000] [--region-ratio 0.4] [--out bench/results]
+        [--ours-region 1300,1200,1100,1000] [--region-ratio 0.4] [--seed 0] [--out bench/results]
+
+`--seed` is our mesher's seed (the box meshes to the same error to 4 digits with seeds 0-4).
 
 The error is the maximum displacement against the converged 88.43 mm (DESIGN.md 4). Gmsh (PyPI
 gmsh from bench/.venv, `bash bench/setup.sh`) meshes the same box from OCC with MeshSizeMax h,
@@ -70,13 +72,13 @@ def fixed_face_sizes(doc, size):
             for _, names in constraint.References for name in names if name.startswith("Face")]
 
 
-def solve(mesher, h, work, region_ratio=None):
+def solve(mesher, h, work, region_ratio=None, seed=0):
     doc = ccx_cantilever_faceload.setup()
     try:
         if mesher.startswith("ours"):
             regions = fixed_face_sizes(doc, region_ratio * h) if region_ratio else []
             femmesh = freecad_mesher.make_mesh(doc, doc.Box, max_size=h, element_order="2nd",
-                                               analysis=doc.Analysis, local_sizes=regions).FemMesh
+                                               analysis=doc.Analysis, local_sizes=regions, seed=seed).FemMesh
         else:
             for shipped in [o for o in doc.Analysis.Group if o.isDerivedFrom("Fem::FemMeshObject")]:
                 doc.removeObject(shipped.Name)
@@ -123,6 +125,7 @@ def main():
     parser.add_argument("--gmsh", default="750,650,600,550,500,450")
     parser.add_argument("--ours-region", default="1300,1200,1100,1000")
     parser.add_argument("--region-ratio", type=float, default=0.4)
+    parser.add_argument("--seed", type=int, default=0, help="our mesher's seed")
     parser.add_argument("--out", default=str(HERE / "results"))
     args = parser.parse_args()
     out = Path(args.out)
@@ -132,7 +135,7 @@ def main():
         for mesher, sizes, ratio in (("ours", args.ours, None), ("ours+region", args.ours_region, args.region_ratio),
                                      ("gmsh", args.gmsh, None)):
             for h in (float(s) for s in sizes.split(",") if s):
-                runs.append(solve(mesher, h, Path(work), ratio))
+                runs.append(solve(mesher, h, Path(work), ratio, args.seed))
                 print(json.dumps(runs[-1]), flush=True)
     (out / "cantilever.json").write_text(json.dumps(runs, indent=1) + "\n")
     (out / "cantilever.md").write_text(report(runs, args.region_ratio))
