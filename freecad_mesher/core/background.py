@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidParameterError
+from .medit import MeditMesh, write_mesh
 
 SCALAR, SYMMETRIC_TENSOR = 1, 3
 _VALUES_PER_VERTEX = {SCALAR: 1, SYMMETRIC_TENSOR: 6}
@@ -52,6 +53,13 @@ def values_of_function(function, points, what, checked):
             raise InvalidParameterError(f"the {what} failed at {at}: {error}") from None
         values.append(checked(value, at))
     return values
+
+
+def write_background_mesh(path, points, tets):
+    """A MEDIT background mesh: the points (ref 0) and their tets (ref 1), which may be none."""
+    tets = np.asarray(tets, dtype=np.int64).reshape(-1, 4)
+    write_mesh(str(path), MeditMesh(vertices=points, vertex_refs=np.zeros(len(points), dtype=np.int64),
+                                    tetrahedra=tets, tetrahedron_refs=np.ones(len(tets), dtype=np.int64)))
 
 
 def write_sol(path, rows, kind):

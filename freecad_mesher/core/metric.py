@@ -27,7 +27,6 @@ import numpy as np
 
 from . import background
 from .errors import InvalidParameterError
-from .medit import MeditMesh, write_mesh
 
 MAX_ANISOTROPY_RATIO = 1.0e4
 SYMMETRY_TOLERANCE = 1e-9
@@ -190,9 +189,7 @@ class BackgroundMetric(MetricField):
         return ["--metric-sol", mesh_path, sol_path]
 
     def write(self, mesh_path, sol_path):
-        write_mesh(mesh_path, MeditMesh(
-            vertices=self.points, vertex_refs=np.zeros(len(self.points), dtype=np.int64),
-            tetrahedra=self.tetrahedra, tetrahedron_refs=np.ones(len(self.tetrahedra), dtype=np.int64)))
+        background.write_background_mesh(mesh_path, self.points, self.tetrahedra)
         write_sol(sol_path, self.tensors)
 
     @classmethod

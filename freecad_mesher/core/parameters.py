@@ -8,7 +8,7 @@ from dataclasses import dataclass, fields
 from typing import Optional
 
 from .errors import InvalidParameterError
-from .size_field import size_field_from
+from .size_field import BackgroundSizes, size_field_from
 
 ELEMENT_ORDERS = ("1st", "2nd")
 LOCAL_SIZE_KINDS = ("Solid", "Face", "Edge", "Vertex")
@@ -96,16 +96,22 @@ class MeshParameters:
     def finest_size(self):
         """The smallest size asked for anywhere: max_size, a smaller local size or the size
         field's smallest (once sampled: a function's is known only over the part)."""
-        field_smallest = getattr(self.size_field, "smallest", None)
+        field = self.sampled_size_field
         return min([self.max_size] + [size for _, _, size in self.local_sizes]
-                   + ([field_smallest] if field_smallest is not None else []))
+                   + ([field.smallest] if field is not None else []))
+
+    @property
+    def sampled_size_field(self):
+        """The size field once its sizes are known (a file's, or a function's after the pipeline
+        sampled it over the part); None before that or without one."""
+        return self.size_field if isinstance(self.size_field, BackgroundSizes) else None
 
     def estimated_tets(self, volume, size=None, box=None):
         """Tets of `volume` meshed at `size` (max_size), or finer where the size field asks, over
         the part's `box` ((min, max) corners) when given."""
         size = size or self.max_size
-        inverse_cube = (self.size_field.mean_inverse_cube(size, box) if hasattr(self.size_field, "mean_inverse_cube")
-                        else size ** -3.0)
+        field = self.sampled_size_field
+        inverse_cube = field.mean_inverse_cube(size, box) if field is not None else size ** -3.0
         return _TETS_PER_REGULAR_TET * volume * 6.0 * math.sqrt(2.0) * inverse_cube
 
     def check_size_for(self, volume, regions=(), box=None):
@@ -118,8 +124,8 @@ class MeshParameters:
         if estimate > self.max_tets:
             finer = "".join(f", {name} at {size:g}" for name, _, size in regions)
             larger = "a larger max_size"
-            if hasattr(self.size_field, "smallest"):
-                finer += f", the size field (down to {self.size_field.smallest:g})"
+            if self.sampled_size_field is not None:
+                finer += f", the size field (down to {self.sampled_size_field.smallest:g})"
                 larger = "larger sizes"
             raise InvalidParameterError(
                 f"max_size {self.max_size:g}{finer} on a volume of {volume:g} would give about "

@@ -22,7 +22,6 @@ import numpy as np
 
 from . import background
 from .errors import InvalidParameterError
-from .medit import MeditMesh, write_mesh
 
 # Grid vertices a function is sampled at, about 32 cells along each axis of a cube-like part;
 # the cells are near-cubes, so a long part gets more along its length.
@@ -122,11 +121,8 @@ class BackgroundSizes(SizeField):
         return float(np.mean(inverse_cubes[inside] if inside.any() else inverse_cubes))
 
     def write(self, sol_path, mesh_path=None, with_tetrahedra=True):
-        mesh_path = mesh_path or Path(sol_path).with_suffix(".mesh")
-        tets = self.tetrahedra if with_tetrahedra else np.zeros((0, 4), dtype=np.int64)
-        write_mesh(str(mesh_path), MeditMesh(
-            vertices=self.points, vertex_refs=np.zeros(len(self.points), dtype=np.int64),
-            tetrahedra=tets, tetrahedron_refs=np.ones(len(tets), dtype=np.int64)))
+        background.write_background_mesh(mesh_path or Path(sol_path).with_suffix(".mesh"), self.points,
+                                         self.tetrahedra if with_tetrahedra else ())
         background.write_sol(sol_path, self.sizes, background.SCALAR)
 
     @classmethod
