@@ -24,6 +24,8 @@
 namespace fcm {
 namespace {
 constexpr int kSliverRefinementRounds = 3;
+// Batches of fewer Steiner points than 1/kTailBatchFraction of the vertices get no NODT pass.
+constexpr long kTailBatchFraction = 100;
 }  // namespace
 
 void Statistics::set(const std::string& name, double value) {
@@ -166,6 +168,14 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
       ++batches;
       refine_progress("batch " + std::to_string(batches) + ": " + std::to_string(inserted) + " inserted");
       if (inserted == 0 || result.status != MeshStatus::success) break;
+      if (parameters.batches == BatchRule::half_vertex_count &&
+          inserted * kTailBatchFraction < static_cast<long>(rd.number_of_vertices())) {
+        // The tail: refinement had run dry, and what is left is the few elements each NODT pass
+        // (a visit of every vertex) turns bad again, a point or a few per batch (plate_hole at 2:
+        // 17 batches, 12.0-12.9 s user; now 11, 8.5-9.6 s). Finish refining without passes.
+        result.status = refinement.run(0, inserted);
+        break;
+      }
       auto t0 = Clock::now();
       optimize(std::min(kPassesPerBatch, parameters.nodt_iterations));
       time_optimize += std::chrono::duration<double>(Clock::now() - t0).count();

@@ -118,8 +118,10 @@ fcm_check_data(sliver_crease_split_plate plate_fillets_hole --args "--max-size 1
 # Issue 4's 100 x 40 x 3 mm plate with an r = 8 hole (FreeCAD's tessellation) at max-size 2: 321
 # tets under 15 degrees (min 3.24) before the crease splits, then a crash where a ball insertion hid
 # exactly one vertex (RestrictedDelaunay::insert).
+# Also the tail rule: batches growing by half from ~100 to 10k vertices are about 12; without it
+# the NODT passes kept re-creating a bad element per batch (17 batches).
 fcm_check_data(plate_hole_sliver_free plate_hole --args "--max-size 2"
-               --expect-stat "min_dihedral>=20" --expect-stat "tets_dihedral_under_15<=0")
+               --expect-stat "min_dihedral>=20" --expect-stat "tets_dihedral_under_15<=0" --expect-stat "batches<=13")
 
 # Tests of the library's internals: an executable per source file, linked like fcm-tet.
 function(fcm_library_test target source)
