@@ -5,6 +5,7 @@ from dataclasses import dataclass
 import FreeCAD
 
 from ..core.errors import InvalidGeometryError, InvalidParameterError, MeshingError
+from ..core.mesh_warnings import mesh_warnings
 from ..core.parameters import MeshParameters
 from .adaptation import ResultMetric, result_metric
 from .femmesh_quality import femmesh_quality
@@ -178,11 +179,15 @@ def _store_parameters(obj, parameters):
 
 def _store_result(obj, femmesh, volume_mesh):
     obj.FemMesh = femmesh
+    warnings = mesh_warnings(volume_mesh.native_stats)
     statistics = {"quality": volume_mesh.quality.as_dict(), "native": volume_mesh.native_stats,
-                  "nodes": len(volume_mesh.nodes), "volumes": len(volume_mesh.volumes)}
+                  "nodes": len(volume_mesh.nodes), "volumes": len(volume_mesh.volumes),
+                  "warnings": warnings}
     obj.MeshStatistics = json.dumps(statistics)
     FreeCAD.Console.PrintMessage(
         f"{obj.Label}: {len(volume_mesh.nodes)} nodes, {volume_mesh.quality.summary()}\n")
+    for warning in warnings:
+        FreeCAD.Console.PrintWarning(f"{obj.Label}: {warning}\n")
 
 
 def _analysis_of(obj):
