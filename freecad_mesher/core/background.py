@@ -11,6 +11,7 @@ import numpy as np
 
 from .errors import InvalidParameterError
 from .medit import MeditMesh, write_mesh
+from .quality import signed_volumes
 
 SCALAR, SYMMETRIC_TENSOR = 1, 3
 _VALUES_PER_VERTEX = {SCALAR: 1, SYMMETRIC_TENSOR: 6}
@@ -35,8 +36,7 @@ def box_grid(box_min, box_max, divisions):
     corners = [index[i:n[0] + i, j:n[1] + j, k:n[2] + k].ravel() for i in (0, 1) for j in (0, 1) for k in (0, 1)]
     tets = np.concatenate([np.stack([corners[a], corners[b], corners[c], corners[d]], axis=1)
                            for a, b, c, d in _KUHN_TETS])
-    p = points[tets]
-    volumes = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), p[:, 3] - p[:, 0])
+    volumes = signed_volumes(points, tets)
     tets[volumes < 0] = tets[volumes < 0][:, [0, 2, 1, 3]]
     return points, tets
 

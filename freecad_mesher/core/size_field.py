@@ -22,6 +22,7 @@ import numpy as np
 
 from . import background
 from .errors import InvalidParameterError
+from .quality import signed_volumes
 
 # Grid vertices a function is sampled at, about 32 cells along each axis of a cube-like part;
 # the cells are near-cubes, so a long part gets more along its length.
@@ -110,11 +111,9 @@ class BackgroundSizes(SizeField):
         inverse_cubes = np.minimum(self.sizes, cap) ** -3.0
         low, high = (np.full(3, -np.inf), np.full(3, np.inf)) if box is None else map(np.asarray, box)
         if len(self.tetrahedra):
-            corners = self.points[self.tetrahedra]
-            centroids = corners.mean(axis=1)
+            centroids = self.points[self.tetrahedra].mean(axis=1)
             inside = np.all((centroids >= low) & (centroids <= high), axis=1)
-            volumes = np.abs(np.einsum("ij,ij->i", np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]),
-                                       corners[:, 3] - corners[:, 0]))[inside]
+            volumes = np.abs(signed_volumes(self.points, self.tetrahedra[inside]))
             if volumes.sum() > 0:
                 return float(np.dot(volumes, inverse_cubes[self.tetrahedra[inside]].mean(axis=1)) / volumes.sum())
         inside = np.all((self.points >= low) & (self.points <= high), axis=1)
