@@ -3,6 +3,7 @@
 FreeCAD's Python modules are not on the default path of /usr/bin/python3; FreeCADCmd adds the
 same folders when it starts.
 """
+import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -36,3 +37,11 @@ def add_part(doc, shape, name="Part"):
     obj.Shape = shape
     doc.recompute()
     return obj
+
+
+def bench_part(name):
+    """A part of bench/parts.py, built in memory (the bench itself reads it back from BREP)."""
+    spec = importlib.util.spec_from_file_location("bench_parts", REPOSITORY / "bench" / "parts.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.PARTS[name][0]()

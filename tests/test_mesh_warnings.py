@@ -1,21 +1,9 @@
 """A mesh with defects the mesher could not remove comes with a warning saying what to change."""
-import importlib.util
 import json
-import os
 
 import freecad_mesher
-from conftest import add_part
+from conftest import add_part, bench_part
 from freecad_mesher.core.mesh_warnings import mesh_warnings
-
-REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def bench_part(name):
-    """A part of bench/parts.py, built in memory (the bench itself reads it back from BREP)."""
-    spec = importlib.util.spec_from_file_location("bench_parts", os.path.join(REPOSITORY, "bench", "parts.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.PARTS[name][0]()
 
 
 def test_no_warning_without_caps():

@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.edge_removal import remove_inverting_edges
 from ..core.errors import MeshingError
 from ..core.quality import quality_report, signed_volumes
 from ..core.second_order import tet10_jacobians, tet_edges
@@ -56,47 +57,74 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
     points, repaired, angles = repaired_interior(points, tets, interior, native_mesh.vertices)
     native_stats["snap_repair_vertices"] = repaired
-    quality = quality_report(points, tets, angles)
     faces = native_mesh.triangles
     if element_order == "1st":
         return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs,
-                          native_mesh.tetrahedron_refs, quality, native_stats)
+                          native_mesh.tetrahedron_refs, quality_report(points, tets, angles), native_stats)
 
-    edges, edge_of_tet = tet_edges(tets)
-    straight = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
-    edge_index = {tuple(e): i for i, e in enumerate(edges.tolist())}
-    curved, on_cad = _curved_mid_nodes(straight, edge_index, native_mesh, inventory)
-    tet10 = np.hstack([tets, len(points) + edge_of_tet])
-    mid_nodes, inverted = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
-    _report_inverted(inverted, tet10, native_mesh)
+    curved_of_edge = _curved_mid_nodes(points, native_mesh, inventory)
+    tets, solids, mid_nodes, edge_of_tet, edge_index, removals = _valid_tet10(
+        points, tets, native_mesh.tetrahedron_refs, curved_of_edge, native_mesh)
+    native_stats["tet10_edge_removals"] = removals
+    quality = quality_report(points, tets, None if removals else angles)
     nodes = np.vstack([points, mid_nodes])
-    tet10 = tet10[:, _TO_SMESH_TET10]
+    tet10 = np.hstack([tets, len(points) + edge_of_tet])[:, _TO_SMESH_TET10]
     face_mids = np.array([[edge_index[tuple(sorted((int(f[i]), int(f[j]))))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
-    return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, native_mesh.tetrahedron_refs,
-                      quality, native_stats)
+    return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, solids, quality, native_stats)
 
 
-def _curved_mid_nodes(straight, index, native_mesh, inventory):
-    """Edge midpoints with those of crease and boundary edges projected onto their CAD edge or
-    face; also returns which mid-nodes lie on the CAD."""
-    mids = straight.copy()
-    projected = set()
+_REMOVAL_ROUNDS = 3
+
+
+def _valid_tet10(points, tets, solids, curved_of_edge, native_mesh):
+    """Mid-nodes for the tets such that no tet10 inverts: CAD mid-nodes curved, free ones
+    untangled, and where that is not enough the interior edges under the inverted elements
+    removed. Returns (tets, solids, mid-nodes, each tet's 6 mid-node indices, {edge: mid-node
+    index}, edges removed); raises MeshingError for elements that stay inverted."""
+    def mid_of_edge(a, b):
+        key = (a, b) if a < b else (b, a)
+        return curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
+
+    def is_fixed_edge(a, b):
+        return ((a, b) if a < b else (b, a)) in curved_of_edge
+
+    removals = 0
+    for round_ in range(_REMOVAL_ROUNDS + 1):
+        edges, edge_of_tet = tet_edges(tets)
+        edge_index = {edge: i for i, edge in enumerate(map(tuple, edges.tolist()))}
+        curved = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
+        on_cad = np.zeros(len(edges), dtype=bool)
+        for key, mid in curved_of_edge.items():
+            i = edge_index.get(key)
+            if i is not None:
+                curved[i], on_cad[i] = mid, True
+        tet10 = np.hstack([tets, len(points) + edge_of_tet])
+        mid_nodes, inverted = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
+        if len(inverted) == 0 or round_ == _REMOVAL_ROUNDS:
+            break
+        tets, solids, removed = remove_inverting_edges(points, tets, solids, inverted, mid_of_edge, is_fixed_edge)
+        if not removed:
+            break
+        removals += removed
+    _report_inverted(inverted, tet10, native_mesh)
+    return tets, solids, mid_nodes, edge_of_tet, edge_index, removals
+
+
+def _curved_mid_nodes(points, native_mesh, inventory):
+    """{(a, b) with a < b: mid-node} for the edges on the CAD: crease edges projected onto their
+    CAD edge, the other edges of boundary and interface triangles onto their CAD face."""
+    curved = {}
     for (a, b), crease in zip(native_mesh.edges.tolist(), native_mesh.edge_refs.tolist()):
-        i = index.get((min(a, b), max(a, b)))
-        if i is not None:
-            mids[i] = project_onto_edge(inventory.edge(crease), mids[i])
-            projected.add(i)
+        key = (min(a, b), max(a, b))
+        curved[key] = project_onto_edge(inventory.edge(crease), 0.5 * (points[a] + points[b]))
     for triangle, patch in zip(native_mesh.triangles.tolist(), native_mesh.triangle_refs.tolist()):
         for u, v in _TRIANGLE_EDGES:
-            i = index[(min(triangle[u], triangle[v]), max(triangle[u], triangle[v]))]
-            if i not in projected:
-                mids[i] = project_onto_face(inventory.face(patch), mids[i])
-                projected.add(i)  # once, although two triangles share the edge
-    on_cad = np.zeros(len(straight), dtype=bool)
-    on_cad[list(projected)] = True
-    return mids, on_cad
+            key = (min(triangle[u], triangle[v]), max(triangle[u], triangle[v]))
+            if key not in curved:  # once, although two triangles share the edge
+                curved[key] = project_onto_face(inventory.face(patch), 0.5 * (points[key[0]] + points[key[1]]))
+    return curved
 
 
 _UNTANGLE_ROUNDS = 20
@@ -130,7 +158,9 @@ def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
         nodes[local == corner_count + mid] = position
         return tet10_jacobians(nodes).min()
 
+    deficit = np.inf
     for _ in range(_UNTANGLE_ROUNDS):
+        touched = set(inverted.tolist())
         for element in inverted:
             corners = points[tet10[element, :4]]
             scale = 0.25 * np.linalg.norm(corners.max(axis=0) - corners.min(axis=0))
@@ -147,9 +177,13 @@ def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
                         if value > best_value:
                             best_value, best_position = value, trial
                 mids[mid] = best_position
-        inverted = np.flatnonzero(tet10_jacobians(np.vstack([points, mids])[tet10]).min(axis=1) <= 0.0)
-        if len(inverted) == 0:
-            break
+                touched.update(elements)
+        touched = np.array(sorted(touched))  # the only elements whose nodes moved
+        worst = tet10_jacobians(np.vstack([points, mids])[tet10[touched]]).min(axis=1)
+        inverted = touched[worst <= 0.0]
+        if len(inverted) == 0 or -worst[worst <= 0.0].sum() > 0.99 * deficit:
+            break  # untangled, or stalled: only a change of connectivity can help then
+        deficit = -worst[worst <= 0.0].sum()
     return mids, inverted
 
 

@@ -29,15 +29,26 @@ def tet_edges(tets):
     return edges, inverse.reshape(len(TET10_EDGES), len(tets)).T
 
 
-def tet10_jacobians(nodes, samples=_SAMPLES):
+def _shape_gradients(samples):
+    """(n_samples, 10, 3): gradients of the 10 shape functions in the reference coordinates."""
+    gradients = np.empty((len(samples), 10, 3))
+    for row, l in enumerate(samples):
+        gradients[row, :4] = [(4.0 * l[i] - 1.0) * _GRADIENTS_OF_L[i] for i in range(4)]
+        gradients[row, 4:] = [4.0 * (l[j] * _GRADIENTS_OF_L[i] + l[i] * _GRADIENTS_OF_L[j]) for i, j in TET10_EDGES]
+    return gradients
+
+
+_SAMPLE_GRADIENTS = _shape_gradients(_SAMPLES)
+_CHUNK = 20000
+
+
+def tet10_jacobians(nodes, samples=None):
     """Jacobian determinants at barycentric sample points: (n_tets, n_samples) for nodes (n_tets, 10, 3)."""
-    determinants = np.empty((len(nodes), len(samples)))
-    for column, l in enumerate(samples):
-        # Gradients of the 10 shape functions in the reference coordinates.
-        shape_gradients = [(4.0 * l[i] - 1.0) * _GRADIENTS_OF_L[i] for i in range(4)]
-        shape_gradients += [4.0 * (l[j] * _GRADIENTS_OF_L[i] + l[i] * _GRADIENTS_OF_L[j]) for i, j in TET10_EDGES]
-        jacobian = np.einsum("nak,al->nkl", nodes, np.array(shape_gradients))
-        determinants[:, column] = np.linalg.det(jacobian)
+    gradients = _SAMPLE_GRADIENTS if samples is None else _shape_gradients(samples)
+    determinants = np.empty((len(nodes), len(gradients)))
+    for start in range(0, len(nodes), _CHUNK):  # (chunk, samples, 3, 3) Jacobians at a time
+        chunk = nodes[start:start + _CHUNK]
+        determinants[start:start + len(chunk)] = np.linalg.det(np.einsum("nak,sal->nskl", chunk, gradients))
     return determinants
 
 
