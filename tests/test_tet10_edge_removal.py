@@ -1,12 +1,13 @@
-"""Tet10 elements that curving turns inside out are mended by edge removal, not reported as errors."""
+"""Tet10 elements that curving turns inside out are mended by edge removal, not reported as errors.
+
+Before fcm-tet stopped making vertex clusters on fillet blends (the cap rule, steiner_points.cpp),
+bench/robustness.py met three such hinges (fillets_holes at 9.49 and 5.04, torus at 9.15, all
+failing in tet10); since then none of its 80 runs needs a removal, so the case is built here.
+"""
 import numpy as np
 import pytest
 
-from conftest import bench_part
-from freecad_mesher.app.pipeline import mesh_shape
-from freecad_mesher.app.volume_mesh import TO_NATIVE_TET10
 from freecad_mesher.core.edge_removal import remove_inverting_edges
-from freecad_mesher.core.parameters import MeshParameters
 from freecad_mesher.core.quality import signed_volumes
 from freecad_mesher.core.second_order import TET10_EDGES, tet10_jacobians
 
@@ -57,15 +58,3 @@ def test_an_edge_on_the_surface_is_never_removed():
     tets, _, removed = remove_inverting_edges(POINTS, AROUND_CHORD, np.ones(4), inverted, curved_mid,
                                               lambda a, b: True)
     assert removed == 0 and tets.tolist() == AROUND_CHORD.tolist()
-
-
-def test_the_fillet_block_meshes_in_tet10_where_a_hinge_used_to_stop_it():
-    # bench's block with R6 and R2 fillets built in memory, at h = 9.4896 (a size of the
-    # robustness sweep): one R2 fillet vertex has four surface neighbours and a chord across the
-    # fillet passes under it. Before edge removal: "1 second-order elements have a non-positive
-    # Jacobian after their mid-nodes were curved onto Face5, Face8, Face9".
-    mesh = mesh_shape(bench_part("fillets_holes"), MeshParameters(max_size=9.4896, element_order="2nd"))
-    assert mesh.native_stats["tet10_edge_removals"] >= 1
-    assert tet10_jacobians(mesh.nodes[mesh.volumes[:, TO_NATIVE_TET10]]).min() > 0  # SMESH order is negative
-    assert mesh.quality.tets == len(mesh.volumes)
-    assert mesh.quality.min_dihedral >= 15.0

@@ -11,10 +11,11 @@ def mesh_warnings(native_stats):
     if caps > 0:
         worst = native_stats.get("min_radius_ratio")
         worst_text = f", radius ratio down to {worst:.3f}" if isinstance(worst, (int, float)) else ""
-        # Seen on an R2 fillet at max_size 5.9: the caps' Steiner points lay within min_size of a
-        # vertex, and halving or doubling min_size both meshed it without caps.
+        # What still leaves caps: faces meeting at a near-zero angle (the bench's STEP capacitor,
+        # where a cylinder is tangent to flat sides), or refinement stopped by min_size.
         warnings.append(
             f"{caps} boundary cap{'s' if caps > 1 else ''} (flat tetrahedra with two faces on one "
-            f"curved face{worst_text}) left where refinement reached min_size; remeshing with "
-            f"min_size halved or doubled (default max_size / 50) may remove them")
+            f"curved face{worst_text}) left where faces meet at a very small angle or refinement "
+            f"reached min_size; a mesh region with a smaller size on the faces there, or min_size "
+            f"halved (default max_size / 50), may remove them")
     return warnings

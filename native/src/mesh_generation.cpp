@@ -23,7 +23,9 @@
 
 namespace fcm {
 namespace {
-constexpr int kSliverRefinementRounds = 3;
+// Rounds of sliver refinement after perturbation. 3 left coarse meshes (a few elements across a
+// fillet or a flange) at 15.9-19.9 degrees that 6 lift to 20 (bench/robustness.py).
+constexpr int kSliverRefinementRounds = 6;
 // Batches of fewer Steiner points than 1/kTailBatchFraction of the vertices get no NODT pass.
 constexpr long kTailBatchFraction = 100;
 }  // namespace

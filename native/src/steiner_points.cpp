@@ -3,6 +3,10 @@
 namespace fcm {
 namespace {
 
+// A cap whose largest facet's surface ball is this many times smaller than a protecting ball at
+// one of its vertices is refined through that ball.
+constexpr double kCapBallRatio = 2;
+
 // The last check every candidate goes through: never insert inside a protecting ball (that would
 // hide the point and could break the protected crease edges) nor closer than min_size to a vertex.
 // `near`: the element refined, next to p, where the point location starts.
@@ -23,6 +27,17 @@ SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, con
   return result;
 }
 
+// The vertex of c with the largest protecting ball (its weight is the squared radius), if any.
+VertexHandle largest_ball_vertex(CellHandle c) {
+  VertexHandle largest;
+  for (int k = 0; k < 4; ++k) {
+    VertexHandle v = c->vertex(k);
+    if (v->info().ball >= 0 && (largest == VertexHandle() || v->point().weight() > largest->point().weight()))
+      largest = v;
+  }
+  return largest;
+}
+
 }  // namespace
 
 SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
@@ -37,7 +52,21 @@ SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& c
 SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c) {
   // A cap is refined on the surface: the center of its largest restricted facet's surface ball.
   int cap = cap_facet(rd, c);
-  if (cap >= 0) return facet_steiner_point(rd, criteria, c, cap);
+  if (cap >= 0) {
+    // Unless it hangs on a protecting ball much larger than itself: its facets' power centers then
+    // lie just outside that ball, so each point inserted there only makes the next, smaller cap
+    // with the ball's vertex, down to the min_size guard (a cluster on fillet blends). Smaller
+    // balls on the crease are what removes it.
+    VertexHandle ball_vertex = largest_ball_vertex(c);
+    if (ball_vertex != VertexHandle() &&
+        ball_vertex->point().weight() > kCapBallRatio * kCapBallRatio * c->info().facets[cap].squared_ball_radius) {
+      SteinerPoint refine;
+      refine.action = SteinerAction::refine_protection;
+      refine.ball = ball_vertex->info().ball;
+      return refine;
+    }
+    return facet_steiner_point(rd, criteria, c, cap);
+  }
   const Point& p = c->info().orthocenter;
   thread_local std::vector<CellHandle> conflicts;
   conflicts.clear();
