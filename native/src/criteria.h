@@ -59,6 +59,7 @@ struct Criteria {
   double facet_radius_edge;
   double cell_radius_edge;
   SizeField sizes;  // local max sizes; max_size where no region applies
+  std::vector<double> crease_angles;  // InputAngles::crease_angles
 };
 
 enum class Defect { none, size, approximation, shape, topology, flat, cap };

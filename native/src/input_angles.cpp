@@ -42,6 +42,10 @@ void smallest_crease_angles(const Psc& psc, InputAngles& result) {
       auto other = along.find(directed(b, a));
       if (edge == psc.edges().end() || edge->second.crease == 0 || other == along.end()) continue;
       double angle = interior_angle(psc.points, shell.triangles[t], shell.triangles[other->second], a, b);
+      const int crease = edge->second.crease;
+      if (static_cast<int>(result.crease_angles.size()) <= crease) result.crease_angles.resize(crease + 1, 180);
+      double& sharpest = result.crease_angles[crease];
+      if (std::abs(angle - 180) > std::abs(sharpest - 180)) sharpest = angle;
       if (angle < result.crease_angle) {
         result.crease_angle = angle;
         result.crease = edge->second.crease;

@@ -11,6 +11,8 @@
 //     min-size guard stops.
 // Measured on the tessellation, so a crease between curved patches reads a little wider or
 // narrower than the CAD angle (chords).
+#include <vector>
+
 #include "psc.h"
 
 namespace fcm {
@@ -18,6 +20,9 @@ namespace fcm {
 struct InputAngles {
   double crease_angle = 180;  // degrees, smallest interior dihedral angle at a crease segment
   int crease = 0;             // its crease id (0: no crease)
+  // Per crease id, the interior dihedral angle of its segments farthest from 180 (a tangent
+  // crease, e.g. where a fillet meets its faces, stays near 180).
+  std::vector<double> crease_angles;
   double corner_angle = 360;  // degrees, smallest angle of a patch at a corner between two creases
   int corner = 0;             // its B-rep vertex index (0: no corner)
 };

@@ -135,7 +135,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   lap("initialize");
 
   Criteria criteria{parameters.max_size, parameters.min_size, parameters.facet_distance, parameters.facet_radius_edge,
-                    parameters.radius_edge_ratio, sizes};
+                    parameters.radius_edge_ratio, sizes, input_angles.crease_angles};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
   refinement.set_estimated_vertices(estimate_vertex_count(psc, sizes));
   auto refine_progress = [&](const std::string& text) {

@@ -1,11 +1,15 @@
 #include "steiner_points.h"
 
+#include <cmath>
+
 namespace fcm {
 namespace {
 
 // A cap whose largest facet's surface ball is this many times smaller than a protecting ball at
-// one of its vertices is refined through that ball.
+// one of its vertices, on a crease whose faces meet within kTangentCrease degrees of flat, is
+// refined through that ball.
 constexpr double kCapBallRatio = 2;
+constexpr double kTangentCrease = 30;
 
 // The last check every candidate goes through: never insert inside a protecting ball (that would
 // hide the point and could break the protected crease edges) nor closer than min_size to a vertex.
@@ -27,13 +31,18 @@ SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, con
   return result;
 }
 
-// The vertex of c with the largest protecting ball (its weight is the squared radius), if any.
-VertexHandle largest_ball_vertex(CellHandle c) {
+// The vertex of c with the largest protecting ball (its weight is the squared radius) on a
+// tangent crease, if any.
+VertexHandle largest_tangent_crease_ball(CellHandle c, const Criteria& criteria) {
   VertexHandle largest;
   for (int k = 0; k < 4; ++k) {
     VertexHandle v = c->vertex(k);
-    if (v->info().ball >= 0 && (largest == VertexHandle() || v->point().weight() > largest->point().weight()))
-      largest = v;
+    const VertexInfo& info = v->info();
+    if (info.ball < 0 || info.dimension != VertexDimension::crease) continue;
+    const std::size_t crease = static_cast<std::size_t>(info.feature);
+    if (crease >= criteria.crease_angles.size() || std::abs(criteria.crease_angles[crease] - 180) > kTangentCrease)
+      continue;
+    if (largest == VertexHandle() || v->point().weight() > largest->point().weight()) largest = v;
   }
   return largest;
 }
@@ -53,11 +62,12 @@ SteinerPoint cell_steiner_point(const RestrictedDelaunay& rd, const Criteria& cr
   // A cap is refined on the surface: the center of its largest restricted facet's surface ball.
   int cap = cap_facet(rd, c);
   if (cap >= 0) {
-    // Unless it hangs on a protecting ball much larger than itself: its facets' power centers then
-    // lie just outside that ball, so each point inserted there only makes the next, smaller cap
-    // with the ball's vertex, down to the min_size guard (a cluster on fillet blends). Smaller
-    // balls on the crease are what removes it.
-    VertexHandle ball_vertex = largest_ball_vertex(c);
+    // Unless it hangs on a protecting ball much larger than itself on a tangent crease (a fillet's
+    // edge, a seam): its facets' power centers then lie just outside that ball, so each point
+    // inserted there only makes the next, smaller cap with the ball's vertex, down to the min_size
+    // guard (a cluster on fillet blends). Smaller balls on the crease are what removes it. At
+    // sharp creases and cusps (the STEP capacitor) smaller balls only made more caps.
+    VertexHandle ball_vertex = largest_tangent_crease_ball(c, criteria);
     if (ball_vertex != VertexHandle() &&
         ball_vertex->point().weight() > kCapBallRatio * kCapBallRatio * c->info().facets[cap].squared_ball_radius) {
       SteinerPoint refine;
