@@ -2,7 +2,7 @@
 
 Before fcm-tet stopped making vertex clusters on fillet blends (the cap rule, steiner_points.cpp),
 bench/robustness.py met three such hinges (fillets_holes at 9.49 and 5.04, torus at 9.15, all
-failing in tet10); since then none of its 80 runs needs a removal, so the case is built here.
+failing in tet10); since then none of its runs that mesh needs a removal, so the case is built here.
 """
 import numpy as np
 import pytest
