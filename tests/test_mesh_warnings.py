@@ -1,4 +1,5 @@
 """A mesh with defects the mesher could not remove comes with a warning saying what to change."""
+
 import Part
 
 from freecad_mesher.app.pipeline import mesh_shape
