@@ -84,10 +84,6 @@ class Driver:
         started = time.monotonic()
         while True:
             QtGui.QApplication.processEvents(QtCore.QEventLoop.AllEvents, 20)
-            # processEvents leaves deleteLater() to the loop that posted it. Once (1 clean-clone run
-            # in 5) FreeCAD 0.20's mesh group panel failed with "Internal C++ object already
-            # deleted" right after the region panel closed; pending deletions are the likely cause.
-            QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
             if predicate():
                 return time.monotonic() - started
             if time.monotonic() - started > timeout_s:
