@@ -17,8 +17,8 @@ import freecad_mesher
 from PySide import QtCore, QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
-from driver_support import (Driver, child_processes, double_click_tree_item, find_widget,  # noqa: E402
-                            task_button)
+from driver_support import (Driver, child, child_processes, descendants, double_click_tree_item,  # noqa: E402
+                            find_widget, task_button)
 
 Buttons = QtGui.QDialogButtonBox
 PANEL = "MeshInterleavedPanel"
@@ -36,7 +36,7 @@ def main(driver):
     # Echo doCommand lines in the Python console (what a user sees with that option on).
     FreeCAD.ParamGet("User parameter:BaseApp/Preferences/Macro").SetBool("ScriptToPyConsole", True)
     document, box, analysis = make_document()
-    combo = window.findChild(QtGui.QDockWidget, "Combo View")
+    combo = child(window, QtGui.QDockWidget, "Combo View")
     window.resizeDocks([combo], [440], QtCore.Qt.Horizontal)
     FreeCADGui.activateWorkbench("FemMesherWorkbench")
     driver.spin(0.5)
@@ -47,11 +47,11 @@ def main(driver):
     driver.check("command created an interleaved mesh object",
                  getattr(mesh.Proxy, "Type", "") == "FemMesher::InterleavedMesh", mesh.Name)
     driver.check("new mesh is in the active analysis", mesh in analysis.Group)
-    driver.check("panel shows the part", box.Label in panel.findChild(QtGui.QLabel, "part_label").text())
+    driver.check("panel shows the part", box.Label in child(panel, QtGui.QLabel, "part_label").text())
 
     driver.step("set the size, Apply, wait")
     type_quantity(panel, "max_size", MESH_SIZE)
-    element_order = panel.findChild(QtGui.QComboBox, "element_order")
+    element_order = child(panel, QtGui.QComboBox, "element_order")
     element_order.setCurrentIndex(element_order.findText("2nd"))
     task_button(window, Buttons.Apply).click()
     seconds = driver.wait_until(lambda: status(panel).startswith(FINISHED), 120, "the first mesh")
@@ -69,9 +69,9 @@ def main(driver):
                  statistics["volumes"] == counts["volumes"] and statistics["nodes"] == counts["nodes"],
                  {k: statistics[k] for k in ("nodes", "volumes")})
     driver.check("panel summary names the counts",
-                 f"{counts['volumes']} tetrahedra" in panel.findChild(QtGui.QLabel, "summary_label").text())
-    driver.check("histogram is shown", not panel.findChild(QtGui.QLabel, "histogram_label").pixmap().isNull())
-    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+                 f"{counts['volumes']} tetrahedra" in child(panel, QtGui.QLabel, "summary_label").text())
+    driver.check("histogram is shown", not child(panel, QtGui.QLabel, "histogram_label").pixmap().isNull())
+    log_text = child(panel, QtGui.QPlainTextEdit, "log").toPlainText()
     driver.check("log shows the mesher's progress", "Done:" in log_text and "s " in log_text, log_text[-600:])
     console = find_widget(window, "Gui::PythonConsole", visible=False)
     console_text = console.toPlainText() if console is not None else ""
@@ -81,7 +81,7 @@ def main(driver):
         driver.check(f"console shows: {line}", line in console_text, console_text[-1500:])
 
     driver.step("highlight in the panel")
-    highlight = panel.findChild(QtGui.QPushButton, "highlight_button")
+    highlight = child(panel, QtGui.QPushButton, "highlight_button")
     under_15 = statistics["quality"]["tets_under_15"]
     driver.check("panel highlight button says how many", highlight.isEnabled() == (under_15 > 0)
                  and (str(under_15) in highlight.text() if under_15 else "No tets" in highlight.text()),
@@ -102,6 +102,8 @@ def main(driver):
     driver.step("OK")
     task_button(window, Buttons.Ok).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the panel to close")
+    # Qt deleted the panel's widgets; their wrappers, kept, stay registered (see descendants)
+    del panel, element_order, highlight
     driver.check("OK kept the mesh", mesh.FemMesh.VolumeCount == counts["volumes"])
     driver.check("part hidden after meshing, the mesh shown", not box.ViewObject.Visibility
                  and mesh.ViewObject.Visibility)
@@ -127,7 +129,7 @@ def check_failure_keeps_mesh(driver, window, panel, mesh, counts):
     type_quantity(panel, "max_size", "3 mm")
     task_button(window, Buttons.Apply).click()
     driver.wait_until(lambda: status(panel).startswith(FINISHED), 30, "the failing run")
-    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+    log_text = child(panel, QtGui.QPlainTextEdit, "log").toPlainText()
     driver.check("failure reported in the panel", status(panel).startswith("Failed (MesherExecutableError)")
                  and "/nonexistent/fcm-tet" in log_text, [status(panel), log_text[-300:]])
     driver.check("failure keeps the mesh and MaxSize", mesh.FemMesh.VolumeCount == counts["volumes"]
@@ -151,17 +153,17 @@ def check_stop_and_cancel(driver, window, document, mesh, counts):
         type_quantity(panel, "max_size", long_size)
         task_button(window, Buttons.Apply).click()
         driver.wait_until(lambda: child_processes("fcm-tet"), 30, "the mesher process to start")
-        elapsed_before = panel.findChild(QtGui.QLabel, "elapsed_label").text()
+        elapsed_before = child(panel, QtGui.QLabel, "elapsed_label").text()
         stall = driver.longest_stall(1.0)  # it is meshing now, well into the refinement
         driver.result[f"{how.lower()}_longest_stall_s"] = round(stall, 3)
         driver.check(f"{how}: the GUI stays responsive while meshing", stall < 0.25, stall)
-        driver.check(f"{how}: the elapsed time runs", panel.findChild(QtGui.QLabel, "elapsed_label").text()
+        driver.check(f"{how}: the elapsed time runs", child(panel, QtGui.QLabel, "elapsed_label").text()
                      != elapsed_before, elapsed_before)
         driver.check(f"{how}: still meshing after 1 s", status(panel).startswith(("Meshing", "refine"))
                      or bool(child_processes("fcm-tet")), status(panel))
         started = time.monotonic()
         if how == "Stop":
-            panel.findChild(QtGui.QPushButton, "stop_button").click()
+            child(panel, QtGui.QPushButton, "stop_button").click()
             returned = time.monotonic() - started
             driver.wait_until(lambda: status(panel).startswith("Stopped"), 1.0, "the panel to say Stopped")
         else:
@@ -195,7 +197,7 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, box.Name, bore)
     toolbar_action(window, "FEM Mesher", "Mesh region").trigger()
-    length_field = wait_for_widget(driver, window, "if_elelen", "FreeCAD's mesh region panel")
+    length_field = wait_for_widget(driver, "if_elelen", "FreeCAD's mesh region panel")
     region = mesh.MeshRegionList[-1] if mesh.MeshRegionList else None
     driver.check("region: made by ObjectsFem, in MeshRegionList",
                  region is not None and getattr(region.Proxy, "Type", "") == "Fem::MeshRegion",
@@ -207,6 +209,7 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
     driver.grab(find_widget(window, "Gui::TaskView::TaskView"), "mesh_region_panel.png")
     task_button(window, Buttons.Ok).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 10, "the region panel to close")
+    del length_field  # deleted by Qt with the panel (see descendants)
     driver.check("region: the length typed in FreeCAD's panel is stored",
                  abs(region.CharacteristicLength.getValueAs("mm").Value
                      - FreeCAD.Units.Quantity(REGION_SIZE).getValueAs("mm").Value) < 1e-9,
@@ -269,7 +272,7 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     document.recompute()
     panel, stretched = run_mesh_command(driver, window, document, slab, "Mesh anisotropically")
     driver.check("anisotropic: the panel opens in its anisotropic mode",
-                 panel.findChild(QtGui.QGroupBox, "metric_group").isVisible()
+                 child(panel, QtGui.QGroupBox, "metric_group").isVisible()
                  and stretched.Algorithm == "Anisotropic", stretched.Algorithm)
     for axis, size in zip("xyz", ("2 mm", "2 mm", "0.5 mm")):
         type_quantity(panel, f"metric_size_{axis}", size)
@@ -292,33 +295,33 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     # 0 in every run on this slab so far (the mesher is deterministic at Seed 0).
     driver.check("anisotropic: no inconsistent stars left", native.get("inconsistent_stars") == 0,
                  native.get("inconsistent_stars", sorted(native)))
-    summary = panel.findChild(QtGui.QLabel, "summary_label").text()
+    summary = child(panel, QtGui.QLabel, "summary_label").text()
     driver.check("anisotropic: panel summary shows the measures in the metric",
                  "Edges of metric length in [0.71, 1.41]" in summary
                  and "Inconsistent stars at the end" in summary, summary)
     driver.grab(panel, "mesh_panel_anisotropic.png")  # the whole panel, the result below the metric
-    panel.findChild(QtGui.QPushButton, "quality_button").click()
-    dialog = wait_for_widget(driver, window, "FemMesherQualityReport", "the quality report")
-    texts = [label.text() for label in dialog.findChildren(QtGui.QLabel)] if dialog else []
+    child(panel, QtGui.QPushButton, "quality_button").click()
+    dialog = wait_for_widget(driver, "FemMesherQualityReport", "the quality report")
+    texts = [label.text() for label in descendants(dialog, QtGui.QLabel)] if dialog else []
     driver.check("anisotropic: quality report shows the measures in the metric",
                  any(t.startswith("Edges of metric length") for t in texts), texts)
     if dialog is not None:
         dialog.close()
 
     driver.step("a metric from a CalculiX result that has no mesh: refused, the mesh kept")
-    source = panel.findChild(QtGui.QComboBox, "metric_source")
+    source = child(panel, QtGui.QComboBox, "metric_source")
     source.setCurrentIndex(source.findText("CalculiX result"))
-    results = panel.findChild(QtGui.QComboBox, "metric_result")
+    results = child(panel, QtGui.QComboBox, "metric_result")
     results.setCurrentIndex(results.findData(result.Name))
     driver.check("anisotropic: a result metric shows its field, target error and gradation",
-                 panel.findChild(QtGui.QComboBox, "metric_result_field").isVisible()
-                 and panel.findChild(QtGui.QDoubleSpinBox, "metric_target_error").isVisible()
-                 and panel.findChild(QtGui.QDoubleSpinBox, "metric_gradation").isVisible()
-                 and not panel.findChild(QtGui.QWidget, "metric_size_x").isVisible(),
-                 [panel.findChild(QtGui.QComboBox, "metric_result_field").currentText()])
+                 child(panel, QtGui.QComboBox, "metric_result_field").isVisible()
+                 and child(panel, QtGui.QDoubleSpinBox, "metric_target_error").isVisible()
+                 and child(panel, QtGui.QDoubleSpinBox, "metric_gradation").isVisible()
+                 and not child(panel, QtGui.QWidget, "metric_size_x").isVisible(),
+                 [child(panel, QtGui.QComboBox, "metric_result_field").currentText()])
     task_button(window, Buttons.Apply).click()
     driver.wait_until(lambda: status(panel).startswith(FINISHED), 10, "the refusal")
-    log_text = panel.findChild(QtGui.QPlainTextEdit, "log").toPlainText()
+    log_text = child(panel, QtGui.QPlainTextEdit, "log").toPlainText()
     driver.check("anisotropic: a metric from a result without a mesh is refused in the log with the API's message",
                  status(panel).startswith("Failed (InvalidParameterError)")
                  and f"{result.Label} has no volume mesh to derive a metric from" in log_text,
@@ -340,19 +343,19 @@ def check_anisotropic(driver, window, document, analysis, mesh, counts):
     FreeCADGui.Selection.clearSelection()
     double_click_tree_item(window, mesh.Label)
     panel = wait_for_panel(driver, window)
-    metric_group = panel.findChild(QtGui.QGroupBox, "metric_group")
-    size_field = panel.findChild(QtGui.QLineEdit, "size_field_file")
+    metric_group = child(panel, QtGui.QGroupBox, "metric_group")
+    size_field = child(panel, QtGui.QLineEdit, "size_field_file")
     driver.check("anisotropic: metric inputs hidden, the size field shown for the interleaved mesher",
                  not metric_group.isVisible() and size_field.isVisible())
-    algorithm = panel.findChild(QtGui.QComboBox, "algorithm")
+    algorithm = child(panel, QtGui.QComboBox, "algorithm")
     algorithm.setCurrentIndex(algorithm.findText("Anisotropic"))
     for axis, size in zip("xyz", ("2 mm", "2 mm", "0.5 mm")):
         type_quantity(panel, f"metric_size_{axis}", size)
     driver.spin(0.2)
     driver.check("anisotropic: metric inputs shown, sizes along X, Y, Z",
                  metric_group.isVisible()
-                 and panel.findChild(QtGui.QAbstractSpinBox, "metric_size_z").isVisible()
-                 and not panel.findChild(QtGui.QLineEdit, "metric_file").isVisible()
+                 and child(panel, QtGui.QAbstractSpinBox, "metric_size_z").isVisible()
+                 and not child(panel, QtGui.QLineEdit, "metric_file").isVisible()
                  and not size_field.isVisible())
     task_button(window, Buttons.Cancel).click()
     driver.wait_until(lambda: not FreeCADGui.Control.activeDialog(), 5, "the panel to close")
@@ -366,25 +369,25 @@ def check_quality_report(driver, window, document, mesh):
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, mesh.Name)
     toolbar_action(window, "FEM Mesher", "Mesh quality report").trigger()
-    dialog = wait_for_widget(driver, window, "FemMesherQualityReport", "the quality report")
+    dialog = wait_for_widget(driver, "FemMesherQualityReport", "the quality report")
     report = json.loads(mesh.MeshStatistics)["quality"]
-    texts = [label.text() for label in dialog.findChildren(QtGui.QLabel)]
+    texts = [label.text() for label in descendants(dialog, QtGui.QLabel)]
     driver.check("report shows the minimum dihedral", f"{report['min_dihedral']:.2f}°" in texts, texts)
     driver.check("report shows the tets under 15°",
                  any(t.startswith(f"{report['tets_under_15']}") for t in texts), report["tets_under_15"])
-    threshold = dialog.findChild(QtGui.QDoubleSpinBox)
+    threshold = child(dialog, QtGui.QDoubleSpinBox)
     if not report["tets_under_15"]:  # a threshold that catches a few tets of any mesh
         threshold.setValue(percentile_angle(report["dihedral_histogram"], 0.01))
-    [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Highlight"][0].click()
+    [b for b in descendants(dialog, QtGui.QPushButton) if b.text() == "Highlight"][0].click()
     driver.spin(0.5)
     driver.check("report highlight adds the overlay", overlay_count(mesh) == 1, overlay_count(mesh))
-    status_text = [t.text() for t in dialog.findChildren(QtGui.QLabel) if "shown in red" in t.text()]
+    status_text = [t.text() for t in descendants(dialog, QtGui.QLabel) if "shown in red" in t.text()]
     driver.check("highlight reports a count", bool(status_text), status_text)
     driver.result["highlight"] = status_text
     driver.grab(dialog, "quality_report.png")
     FreeCADGui.Selection.clearSelection()
     driver.save_view(FreeCADGui.ActiveDocument.ActiveView, "quality_highlight_3d_view.png")
-    [b for b in dialog.findChildren(QtGui.QPushButton) if b.text() == "Clear"][0].click()
+    [b for b in descendants(dialog, QtGui.QPushButton) if b.text() == "Clear"][0].click()
     driver.check("report clear removes the overlay", overlay_count(mesh) == 0, overlay_count(mesh))
     dialog.close()
 
@@ -426,7 +429,7 @@ def check_preferences(driver, window, document, box):
             page = find_widget(dialog, object_name="FemMesherPreferences")
             seen["page"] = page is not None
             if page is not None:
-                seen["widgets"] = sorted(w.objectName() for w in page.findChildren(QtGui.QWidget)
+                seen["widgets"] = sorted(w.objectName() for w in descendants(page, QtGui.QWidget)
                                          if w.metaObject().className().startswith("Gui::Pref"))
                 driver.grab(dialog, "preferences_page.png")
         finally:
@@ -549,7 +552,7 @@ def make_document():
 
 
 def toolbar_action(window, toolbar_title, text):
-    for toolbar in window.findChildren(QtGui.QToolBar):
+    for toolbar in descendants(window, QtGui.QToolBar):
         if toolbar.windowTitle() == toolbar_title:
             for action in toolbar.actions():
                 if action.text().replace("&", "") == text:
@@ -558,7 +561,7 @@ def toolbar_action(window, toolbar_title, text):
 
 
 def check_toolbar(driver, window, title, where):
-    toolbars = [t for t in window.findChildren(QtGui.QToolBar) if t.windowTitle() == title and t.isVisible()]
+    toolbars = [t for t in descendants(window, QtGui.QToolBar) if t.windowTitle() == title and t.isVisible()]
     texts = [a.text().replace("&", "") for t in toolbars for a in t.actions()]
     driver.check(f"toolbar in {where}", texts == TOOLBAR_TEXTS, texts)
     icons = [not a.icon().isNull() for t in toolbars for a in t.actions()]
@@ -575,9 +578,10 @@ def face_name(part, predicate):
     return next(f"Face{i}" for i, face in enumerate(part.Shape.Faces, start=1) if predicate(face))
 
 
-def wait_for_widget(driver, window, object_name, what):
-    driver.wait_until(lambda: find_widget(window, object_name=object_name) is not None, 20, what)
-    return find_widget(window, object_name=object_name)
+def wait_for_widget(driver, object_name, what):
+    """The visible widget of that name, in the main window or a window of its own (a dialog)."""
+    driver.wait_until(lambda: find_widget(None, object_name=object_name) is not None, 20, what)
+    return find_widget(None, object_name=object_name)
 
 
 def run_mesh_command(driver, window, document, part, text):
@@ -595,8 +599,8 @@ def wait_for_panel(driver, window):
 
 def type_quantity(panel, name, text):
     """Type into a Gui::QuantitySpinBox as a user would: select all, type, press Enter."""
-    spin_box = panel.findChild(QtGui.QAbstractSpinBox, name)
-    line = spin_box.findChild(QtGui.QLineEdit)
+    spin_box = child(panel, QtGui.QAbstractSpinBox, name)
+    line = child(spin_box, QtGui.QLineEdit)
     line.selectAll()
     line.insert(text)
     spin_box.editingFinished.emit()
@@ -610,7 +614,7 @@ def has_size(mesh, millimetres):
 
 
 def status(panel):
-    return panel.findChild(QtGui.QLabel, "status_label").text()
+    return child(panel, QtGui.QLabel, "status_label").text()
 
 
 def percentile_angle(histogram, share):

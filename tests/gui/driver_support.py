@@ -114,10 +114,33 @@ class Driver:
         return path
 
 
+def descendants(root, widget_class=QtGui.QWidget, object_name=None):
+    """The widgets of `widget_class` (named `object_name`, if given) under `root`, in its window
+    (root None: in any window).
+
+    Not root.findChildren / findChild: Qt for Python makes root's wrapper keep a reference to
+    every wrapper those return. Once Qt deletes the widgets (a task panel closes), their dead
+    wrappers stay registered under the freed addresses, and a widget made later at such an
+    address comes back through one: FreeCAD FEM's mesh group panel then fails in its __init__
+    with "Internal C++ object (PySide2.QtWidgets.QWidget) already deleted". The main window
+    lives all session, so every panel searched from it left such wrappers behind.
+    QApplication.allWidgets() keeps no reference.
+    """
+    return [widget for widget in QtGui.QApplication.allWidgets()
+            if isinstance(widget, widget_class) and (root is None or root.isAncestorOf(widget))
+            and (object_name is None or widget.objectName() == object_name)]
+
+
+def child(root, widget_class=QtGui.QWidget, object_name=None):
+    """One widget `descendants` finds, or None."""
+    found = descendants(root, widget_class, object_name)
+    return found[0] if found else None
+
+
 def find_widget(root, class_name=None, object_name=None, visible=True):
-    """The first descendant of `root` with that Qt class name (e.g. Gui::TaskView::TaskView)
-    and/or object name."""
-    for widget in root.findChildren(QtGui.QWidget):
+    """A descendant of `root` (None: any widget) with that Qt class name (e.g.
+    Gui::TaskView::TaskView) and/or object name."""
+    for widget in descendants(root):
         try:
             if class_name and widget.metaObject().className() != class_name:
                 continue
@@ -133,19 +156,21 @@ def find_widget(root, class_name=None, object_name=None, visible=True):
 
 def task_button(main_window, which):
     """A standard button (QDialogButtonBox.Apply, Ok, Cancel) of the open task dialog."""
-    for box in main_window.findChildren(QtGui.QDialogButtonBox):
-        try:
-            button = box.button(which)
-            if button is not None and button.isVisible():
-                return button
-        except RuntimeError:  # deleted by Qt while we looked
-            continue
+    # Not box.button(which), nor button.parentWidget(): either makes the button's wrapper a child
+    # of the box's, which Qt for Python marks deleted as soon as the box's wrapper goes.
+    for box in descendants(main_window, QtGui.QDialogButtonBox):
+        for button in descendants(box, QtGui.QPushButton):
+            try:
+                if box.standardButton(button) == which and button.isVisible():
+                    return button
+            except RuntimeError:  # deleted by Qt while we looked
+                continue
     return None
 
 
 def double_click_tree_item(main_window, label):
     """Double-click the tree view row of the object labelled `label`, as a user would."""
-    for tree in main_window.findChildren(QtGui.QTreeWidget):
+    for tree in descendants(main_window, QtGui.QTreeWidget):
         if not tree.isVisible():
             continue
         items = tree.findItems(label, QtCore.Qt.MatchExactly | QtCore.Qt.MatchRecursive, 0)
