@@ -63,13 +63,13 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
                           native_mesh.tetrahedron_refs, quality_report(points, tets, angles), native_stats)
 
     curved_of_edge = _curved_mid_nodes(points, native_mesh, inventory)
-    tets, solids, mid_nodes, edge_of_tet, edge_index, removals = _valid_tet10(
+    tets, solids, tet10, mid_nodes, edge_index, removals = _valid_tet10(
         points, tets, native_mesh.tetrahedron_refs, curved_of_edge, native_mesh)
     native_stats["tet10_edge_removals"] = removals
     quality = quality_report(points, tets, None if removals else angles)
     nodes = np.vstack([points, mid_nodes])
-    tet10 = np.hstack([tets, len(points) + edge_of_tet])[:, _TO_SMESH_TET10]
-    face_mids = np.array([[edge_index[tuple(sorted((int(f[i]), int(f[j]))))] for i, j in _TRIANGLE_EDGES]
+    tet10 = tet10[:, _TO_SMESH_TET10]
+    face_mids = np.array([[edge_index[_edge_key(int(f[i]), int(f[j]))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
     return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, solids, quality, native_stats)
@@ -81,14 +81,15 @@ _REMOVAL_ROUNDS = 3
 def _valid_tet10(points, tets, solids, curved_of_edge, native_mesh):
     """Mid-nodes for the tets such that no tet10 inverts: CAD mid-nodes curved, free ones
     untangled, and where that is not enough the interior edges under the inverted elements
-    removed. Returns (tets, solids, mid-nodes, each tet's 6 mid-node indices, {edge: mid-node
-    index}, edges removed); raises MeshingError for elements that stay inverted."""
+    removed. Returns (tets, solids, the tet10 in native order with mid-nodes numbered after the
+    points, mid-nodes, {edge: mid-node index}, edges removed); raises MeshingError for elements
+    that stay inverted."""
     def mid_of_edge(a, b):
-        key = (a, b) if a < b else (b, a)
+        key = _edge_key(a, b)
         return curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
 
     def is_fixed_edge(a, b):
-        return ((a, b) if a < b else (b, a)) in curved_of_edge
+        return _edge_key(a, b) in curved_of_edge
 
     removals = 0
     for round_ in range(_REMOVAL_ROUNDS + 1):
@@ -109,7 +110,11 @@ def _valid_tet10(points, tets, solids, curved_of_edge, native_mesh):
             break
         removals += removed
     _report_inverted(inverted, tet10, native_mesh)
-    return tets, solids, mid_nodes, edge_of_tet, edge_index, removals
+    return tets, solids, tet10, mid_nodes, edge_index, removals
+
+
+def _edge_key(a, b):
+    return (a, b) if a < b else (b, a)
 
 
 def _curved_mid_nodes(points, native_mesh, inventory):
@@ -117,11 +122,10 @@ def _curved_mid_nodes(points, native_mesh, inventory):
     CAD edge, the other edges of boundary and interface triangles onto their CAD face."""
     curved = {}
     for (a, b), crease in zip(native_mesh.edges.tolist(), native_mesh.edge_refs.tolist()):
-        key = (min(a, b), max(a, b))
-        curved[key] = project_onto_edge(inventory.edge(crease), 0.5 * (points[a] + points[b]))
+        curved[_edge_key(a, b)] = project_onto_edge(inventory.edge(crease), 0.5 * (points[a] + points[b]))
     for triangle, patch in zip(native_mesh.triangles.tolist(), native_mesh.triangle_refs.tolist()):
         for u, v in _TRIANGLE_EDGES:
-            key = (min(triangle[u], triangle[v]), max(triangle[u], triangle[v]))
+            key = _edge_key(triangle[u], triangle[v])
             if key not in curved:  # once, although two triangles share the edge
                 curved[key] = project_onto_face(inventory.face(patch), 0.5 * (points[key[0]] + points[key[1]]))
     return curved
