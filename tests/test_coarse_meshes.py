@@ -11,7 +11,9 @@ from freecad_mesher.core.parameters import MeshParameters
 
 
 def mesh(part, max_size):
-    return mesh_shape(bench_part(part), MeshParameters(max_size=max_size))  # tet10, the default
+    # tet10, the default; without sizes from curvature, which would refine the very fillets and
+    # tubes these cases need coarse (the sweep found them before that default existed).
+    return mesh_shape(bench_part(part), MeshParameters(max_size=max_size, size_from_curvature=0))
 
 
 @pytest.mark.parametrize("part, max_size, vertices_at_most", [("fillets_holes", 5.931, 3000), ("torus", 9.147, 1000)])

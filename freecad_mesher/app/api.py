@@ -24,7 +24,8 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     analysis's mesh) and return it.
 
     max_size is a length in mm, or a string or Quantity with units ("5 mm"). Further criteria:
-    min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, max_tets,
+    min_size, facet_distance, facet_radius_edge, radius_edge_ratio, seed, size_from_curvature
+    (elements per 2 pi radians on curved faces, default 12, 0 = off), max_tets,
     time_limit_s, memory_limit_mb, local_sizes=[("Solid", 2, 1.5), ("Face", 3, "0.5 mm")],
     size_field (a MEDIT .sol file of sizes, see core/size_field.py), fragment_overlaps (see README). algorithm="anisotropic" meshes with the star-set mesher,
     whose sizes come from `metric` (a 3x3 tensor in mm^-2, a MEDIT .sol file, see
@@ -119,6 +120,7 @@ def parameters_of(mesh_obj):
         facet_radius_edge=mesh_obj.FacetRadiusEdge,
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
+        size_from_curvature=mesh_obj.SizeFromCurvature,
         local_sizes=local_sizes_of(mesh_obj),
         size_field=interleaved_size_field(mesh_obj.Algorithm, mesh_obj.SizeFieldFile),
     )
@@ -174,6 +176,7 @@ def _store_parameters(obj, parameters):
     obj.FacetRadiusEdge = parameters.facet_radius_edge
     obj.RadiusEdgeRatio = parameters.radius_edge_ratio
     obj.Seed = parameters.seed
+    obj.SizeFromCurvature = parameters.size_from_curvature
     obj.ElementOrder = parameters.element_order
 
 

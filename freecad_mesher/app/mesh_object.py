@@ -94,6 +94,9 @@ class InterleavedMeshProxy(StatelessProxy):
         add("App::PropertyFloat", "RadiusEdgeRatio", "Mesher",
             "Tetrahedron circumradius over shortest edge, at least 1", 2.0)
         add("App::PropertyInteger", "Seed", "Mesher", "Seed of every random choice (same seed, same mesh)", 0)
+        add("App::PropertyFloat", "SizeFromCurvature", "Mesher",
+            "Elements per 2 pi radians on curved faces: a hole of radius R gets edges of at most "
+            "2 pi R / this, not below MaxSize / 10 (Gmsh's MeshSizeFromCurvature; 0 = off)", 12.0)
         add("App::PropertyFile", "SizeFieldFile", "Mesher",
             "Optional MEDIT .sol file of sizes (mm) at the vertices of the .mesh file of the same name "
             "beside it: the interleaved mesher keeps edges below it too (freecad_mesher.write_size_field)", "")

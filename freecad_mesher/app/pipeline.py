@@ -14,6 +14,7 @@ from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
 from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
 from .anisotropic import anisotropic_call, merge_failure_hint
+from .curvature_sizes import curvature_local_sizes
 from .inventory import take_inventory
 from .self_check import check_volume_mesh, small_feature_hint
 from .shape_checks import check_shape
@@ -47,7 +48,8 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
             f"the anisotropic mesher meshes a single solid and this part has "
             f"{len(inventory.solids)}: mesh it with the interleaved mesher (algorithm='interleaved'), "
             f"which keeps the interfaces conforming")
-    local_sizes = meshed_local_sizes(inventory, parameters.local_sizes) if field is None else []
+    local_sizes = (meshed_local_sizes(inventory, parameters.local_sizes)
+                   + curvature_local_sizes(inventory.faces, parameters)) if field is None else []
     parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
                               _finer_solids(inventory, local_sizes), _box_of(inventory))
     if field is None:

@@ -38,6 +38,9 @@ class MeshParameters:
     # A size that varies in space (core/size_field.py): a .sol file of sizes, f(x, y, z) -> mm or
     # a SizeField; the smaller of it and max_size / the regions applies at every point.
     size_field: object = None
+    # Elements per 2 pi radians on curved faces (app/curvature_sizes.py), as Gmsh's
+    # Mesh.MeshSizeFromCurvature with FreeCAD's default; 0 turns it off.
+    size_from_curvature: float = 12
 
     def __post_init__(self):
         self.max_size = _positive_length("max_size", self.max_size)
@@ -51,6 +54,11 @@ class MeshParameters:
             raise InvalidParameterError(
                 f"element_order must be one of {ELEMENT_ORDERS}, got {self.element_order!r}"
             )
+        self.size_from_curvature = _finite("size_from_curvature", self.size_from_curvature)
+        if self.size_from_curvature != 0 and self.size_from_curvature < 3:
+            raise InvalidParameterError(
+                f"size_from_curvature is elements per 2 pi radians of a curved face: 0 (off) or at "
+                f"least 3, got {self.size_from_curvature:g}")
         if self.min_size is None:
             self.min_size = self.finest_size / 50.0
         self.min_size = _positive_length("min_size", self.min_size)

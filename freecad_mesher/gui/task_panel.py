@@ -39,6 +39,7 @@ _FIELDS = (
     ("FacetDistance", "facet_distance", "length"),
     ("FacetRadiusEdge", "facet_radius_edge", "float"),
     ("RadiusEdgeRatio", "radius_edge_ratio", "float"),
+    ("SizeFromCurvature", "size_from_curvature", "float"),
     ("ElementOrder", "element_order", "choice"),
     ("Seed", "seed", "int"),
     ("SizeFieldFile", "size_field_file", "text"),
@@ -189,7 +190,7 @@ class MeshTaskPanel:
             max_size=values["MaxSize"], element_order=values["ElementOrder"],
             min_size=values["MinSize"] or None, facet_distance=values["FacetDistance"] or None,
             facet_radius_edge=values["FacetRadiusEdge"], radius_edge_ratio=values["RadiusEdgeRatio"],
-            seed=values["Seed"],
+            seed=values["Seed"], size_from_curvature=values["SizeFromCurvature"],
             size_field=mesh_object.interleaved_size_field(values["Algorithm"], values["SizeFieldFile"]))
         if values["Algorithm"] == "Anisotropic":
             mesh_object.metric_from(self.obj.Label, values["MetricSource"], values["MetricSizes"],
@@ -214,7 +215,8 @@ class MeshTaskPanel:
         anisotropic_mode = self.form.algorithm.currentText() == "Anisotropic"
         self.form.setWindowTitle("Anisotropic mesh" if anisotropic_mode else "Interleaved Delaunay mesh")
         self.form.metric_group.setVisible(anisotropic_mode)
-        for name in ("size_field_file", "size_field_file_button", "size_field_file_label"):
+        for name in ("size_field_file", "size_field_file_button", "size_field_file_label",
+                     "size_from_curvature", "size_from_curvature_label"):
             getattr(self.form, name).setVisible(not anisotropic_mode)  # the metric gives its sizes
         source = self.form.metric_source.currentText()
         for widget_source, names in _METRIC_WIDGETS.items():
