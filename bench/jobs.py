@@ -14,6 +14,7 @@ What the timed section holds, per mesher (the results table repeats it):
               (domain, refinement, ODT, perturb, exude, MEDIT output), reading its output
   gmsh_del    1D + 2D + 3D (Delaunay, Algorithm3D=1) + default optimisation, nodes/tets to numpy
   gmsh_hxt    1D + 2D + 3D (HXT, Algorithm3D=10) + Optimize, nodes/tets to numpy
+              (both, and TetGen's Gmsh surface, with FreeCAD's MeshSizeFromCurvature = 12)
   netgen      OCCGeometry.GenerateMesh(maxh) (surface, volume, optimisation), nodes/tets to numpy
   tetgen      Gmsh 1D + 2D surface of the STEP, then TetGen -pq -a<V> (V = volume of the regular
               tet of edge max_size) through the `tetgen` package, nodes/tets to numpy
@@ -167,9 +168,15 @@ def load_cgal(part, h, workdir):
 
 # ---------------------------------------------------------------- Gmsh, Netgen, TetGen
 
+# Elements per 2 pi radians on curved surfaces: FreeCAD's Gmsh mesh objects default to 12
+# (MeshSizeFromCurvature; Gmsh alone to 0), and so does our size_from_curvature.
+GMSH_SIZE_FROM_CURVATURE = 12
+
+
 def _gmsh_session(part):
     import gmsh
     gmsh.initialize(["-noenv"])
+    gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", GMSH_SIZE_FROM_CURVATURE)
     gmsh.option.setNumber("General.Terminal", 0)
     gmsh.option.setNumber("General.NumThreads", 1)
     for dim in ("1D", "2D", "3D"):
@@ -211,7 +218,8 @@ def load_gmsh(part, h, algorithm):
         nodes, tets = _gmsh_mesh(gmsh, 3)
         return nodes, tets, {"mesh_step_s": t2 - t1, "surface_s": t1 - t0,
                                         "parameters": {"Mesh.MeshSizeMax": h, "Mesh.Algorithm3D": algorithm,
-                                                       "Mesh.Optimize": 1}}
+                                                       "Mesh.Optimize": 1,
+                                                       "Mesh.MeshSizeFromCurvature": GMSH_SIZE_FROM_CURVATURE}}
     return job, {"version": gmsh.__version__}
 
 
@@ -253,7 +261,8 @@ def load_tetgen(part, h):
         t2 = time.perf_counter()
         return np.asarray(result[0], dtype=float), np.asarray(result[1], dtype=np.int64), {
             "mesh_step_s": t2 - t1, "surface_s": t1 - t0, "surface_triangles": len(triangles),
-            "parameters": {"gmsh Mesh.MeshSizeMax": h, "switches": tetgen_switches(h)}}
+            "parameters": {"gmsh Mesh.MeshSizeMax": h, "gmsh Mesh.MeshSizeFromCurvature": GMSH_SIZE_FROM_CURVATURE,
+                           "switches": tetgen_switches(h)}}
     return job, {"version": f"tetgen (PyPI) {tetgen.__version__}", "gmsh": gmsh.__version__}
 
 

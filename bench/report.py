@@ -39,13 +39,18 @@ TIMED = {
 
 SIZE_MAPPING = (
     "Every mesher gets the same length h (mm) per part and size, chosen so that *our* mesher "
-    "lands near 10k and 200k tets (`bench/sizes.json`, `run.py --calibrate`): ours `max_size=h`; "
-    "Gmsh `Mesh.MeshSizeMax=h`; Netgen `maxh=h`; TetGen surface at h and `-a h^3/(6 sqrt 2)`; "
+    "lands near 10k and 200k tets (`bench/sizes.json`, `run.py --calibrate`): ours `max_size=h` "
+    "(and its default 12 elements per 2 pi radians on curved faces, `size_from_curvature`); "
+    "Gmsh `Mesh.MeshSizeMax=h` and `Mesh.MeshSizeFromCurvature=12`, the default of FreeCAD's Gmsh "
+    "mesh objects (TetGen's Gmsh surface too); Netgen `maxh=h` (its own curvature safety, default); "
+    "TetGen surface at h and `-a h^3/(6 sqrt 2)`; "
     "CGAL `edge_size=h`, `facet_size=h/sqrt3` and `cell_size=h sqrt6/4` (CGAL's sizes are "
     "circumradii: those of the equilateral triangle and regular tet of edge h), "
     "`facet_distance=h/10` and `cell_radius_edge_ratio=2` as ours, `facet_angle=25`. "
     "The meshers read h differently (ours as a strict maximum edge length, Gmsh and Netgen as a "
-    "target length), so at the same h the tet counts differ: compare tets/s and quality, not counts.")
+    "target length), so at the same h the tet counts differ: compare tets/s and quality, not counts. "
+    "On parts with small radii the curvature sizes, not h, set most of the count: no h gives ours "
+    "10k tets on fillets_holes or flange (the calibration's closest is kept).")
 
 
 def _fmt(value, digits=2):
