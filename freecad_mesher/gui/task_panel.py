@@ -60,6 +60,18 @@ _METRIC_WIDGETS = {
 _AXES = ("x", "y", "z")
 
 
+def _connect(widget, signature, slot):
+    """widget's signal `signature` to slot, the way FreeCAD FEM's panels connect theirs.
+
+    Not widget.clicked.connect(slot): on a widget the .ui loader made, taking the signal
+    attribute keeps the widget's Python wrapper alive after Qt deletes the widget (PySide2 5.15),
+    still registered under the freed address. FreeCAD's next panel (FEM's mesh group, say) can
+    get a widget at that address, and with it a wrapper Qt for Python takes for deleted: "Internal
+    C++ object already deleted" in that panel. Our panel left 7 such wrappers each time it closed.
+    """
+    QtCore.QObject.connect(widget, QtCore.SIGNAL(signature), slot)
+
+
 class MeshTaskPanel:
     def __init__(self, mesh_obj, created=False):
         self.obj = mesh_obj
@@ -72,20 +84,20 @@ class MeshTaskPanel:
         self.form = load_form("mesh_interleaved.ui")
         self.form.setWindowIcon(QtGui.QIcon(icon("mesh_interleaved.svg")))
         self.form.log.setMaximumBlockCount(_LOG_LINES)
-        self.form.stop_button.clicked.connect(self.stop)
-        self.form.quality_button.clicked.connect(self.show_quality_report)
-        self.form.highlight_button.toggled.connect(self.toggle_highlight)
+        _connect(self.form.stop_button, "clicked()", self.stop)
+        _connect(self.form.quality_button, "clicked()", self.show_quality_report)
+        _connect(self.form.highlight_button, "toggled(bool)", self.toggle_highlight)
         self.timer = QtCore.QTimer()
         self.timer.setInterval(POLL_MS)
         self.timer.timeout.connect(self.poll)
         shape = getattr(mesh_obj, "Shape", None)
         self.form.part_label.setText(f"Part: {shape.Label if shape is not None else '(none)'}")
-        self.form.algorithm.currentIndexChanged.connect(self.show_mode)
-        self.form.metric_source.currentIndexChanged.connect(self.show_mode)
-        self.form.metric_file_button.clicked.connect(
-            lambda: self.choose_sol_file(self.form.metric_file, "MEDIT metric file"))
-        self.form.size_field_file_button.clicked.connect(
-            lambda: self.choose_sol_file(self.form.size_field_file, "MEDIT size field file"))
+        _connect(self.form.algorithm, "currentIndexChanged(int)", self.show_mode)
+        _connect(self.form.metric_source, "currentIndexChanged(int)", self.show_mode)
+        _connect(self.form.metric_file_button, "clicked()",
+                 lambda: self.choose_sol_file(self.form.metric_file, "MEDIT metric file"))
+        _connect(self.form.size_field_file_button, "clicked()",
+                 lambda: self.choose_sol_file(self.form.size_field_file, "MEDIT size field file"))
         self.fill_results()
         self.load_properties()
         self.show_mode()

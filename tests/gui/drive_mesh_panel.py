@@ -598,12 +598,15 @@ def wait_for_panel(driver, window):
 
 
 def type_quantity(panel, name, text):
-    """Type into a Gui::QuantitySpinBox as a user would: select all, type, press Enter."""
+    """Type into a Gui::QuantitySpinBox as a user would: select all, type, finish editing."""
     spin_box = child(panel, QtGui.QAbstractSpinBox, name)
     line = child(spin_box, QtGui.QLineEdit)
     line.selectAll()
     line.insert(text)
-    spin_box.editingFinished.emit()
+    # Emitted by name, not spin_box.editingFinished.emit(): a signal attribute of a widget the
+    # .ui loader made keeps its wrapper past the widget (freecad_mesher/gui/task_panel.py's
+    # _connect). A real Enter would also press the task dialog's default button.
+    QtCore.QMetaObject.invokeMethod(spin_box, "editingFinished")
     value = spin_box.property("value")
     if abs(value.getValueAs("mm").Value - FreeCAD.Units.Quantity(text).getValueAs("mm").Value) > 1e-9:
         raise AssertionError(f"{name} shows {value} after typing {text!r}")
