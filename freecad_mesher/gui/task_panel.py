@@ -69,7 +69,10 @@ def _connect(widget, signature, slot):
     get a widget at that address, and with it a wrapper Qt for Python takes for deleted: "Internal
     C++ object already deleted" in that panel. Our panel left 7 such wrappers each time it closed.
     """
-    QtCore.QObject.connect(widget, QtCore.SIGNAL(signature), slot)
+    if hasattr(QtCore, "SIGNAL"):
+        QtCore.QObject.connect(widget, QtCore.SIGNAL(signature), slot)
+    else:  # a Qt for Python without the string form: the attribute, leak and all
+        getattr(widget, signature.split("(")[0]).connect(slot)
 
 
 class MeshTaskPanel:
