@@ -41,15 +41,25 @@ def largest_curvature(face):
     if face.Surface.__class__.__name__ == "Plane":
         return 0.0
     u0, u1, v0, v1 = face.ParameterRange
-    samples = [(u0 + (u1 - u0) * (i + 0.5) / _SAMPLES, v0 + (v1 - v0) * (j + 0.5) / _SAMPLES)
-               for i in range(_SAMPLES) for j in range(_SAMPLES)]
-    inside = [(u, v) for u, v in samples if face.isPartOfDomain(u, v)]
-    if not inside:  # a narrow trimmed face between the samples: its centre at least
-        inside = [face.Surface.parameter(face.CenterOfMass)]
-    largest = 0.0
-    for u, v in inside:
-        try:
-            largest = max(largest, *(abs(k) for k in face.curvatureAt(u, v)))
-        except RuntimeError:  # Part.OCCError: no curvature there (a singular point, as a cone's apex)
-            continue
-    return largest if math.isfinite(largest) else 0.0
+    samples = []  # (curvature, u, v) over the parameter box, the face's trimmed part or not
+    for i in range(_SAMPLES):
+        for j in range(_SAMPLES):
+            u, v = u0 + (u1 - u0) * (i + 0.5) / _SAMPLES, v0 + (v1 - v0) * (j + 0.5) / _SAMPLES
+            curvature = _curvature_at(face, u, v)
+            if curvature is not None:
+                samples.append((curvature, u, v))
+    # The largest sample inside the face, asking from the largest down: the domain test is what
+    # costs (a few ms per B-spline face; the curvature a few us).
+    for curvature, u, v in sorted(samples, reverse=True):
+        if face.isPartOfDomain(u, v):
+            return curvature
+    # A narrow trimmed face between the samples: its centre at least.
+    return _curvature_at(face, *face.Surface.parameter(face.CenterOfMass)) or 0.0
+
+
+def _curvature_at(face, u, v):
+    try:
+        curvature = max(abs(k) for k in face.curvatureAt(u, v))
+    except RuntimeError:  # Part.OCCError: no curvature there (a singular point, as a cone's apex)
+        return None
+    return curvature if math.isfinite(curvature) else None
