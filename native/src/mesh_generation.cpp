@@ -24,8 +24,9 @@
 namespace fcm {
 namespace {
 // Rounds of sliver refinement after perturbation. 3 left coarse meshes (a few elements across a
-// fillet or a flange) at 15.9-19.9 degrees that 6 lift to 20 (bench/robustness.py).
-constexpr int kSliverRefinementRounds = 6;
+// fillet or a flange) at 15.9-19.9 degrees that 6 lift to 20, and with curvature sizes dpak at
+// 0.80 and 2.08 needs 10 (bench/robustness.py). A round that refines nothing ends them.
+constexpr int kSliverRefinementRounds = 10;
 // Batches of fewer Steiner points than 1/kTailBatchFraction of the vertices get no NODT pass.
 constexpr long kTailBatchFraction = 100;
 }  // namespace
