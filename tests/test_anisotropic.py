@@ -48,9 +48,8 @@ def test_stars_are_consistent_and_edges_follow_the_metric(tet4_mesh):
 
 
 def test_freecad_finds_every_boundary_node_of_every_face(box, tet4_mesh):
-    femmesh = build_femmesh(tet4_mesh, group_plan(tet4_mesh))
-    check_constraint_nodes(femmesh, tet4_mesh)  # raises naming the face that loses nodes
-    assert femmesh.VolumeCount == len(tet4_mesh.volumes)
+    check_constraint_nodes(tet4_mesh)  # raises naming the face that loses nodes
+    assert build_femmesh(tet4_mesh, group_plan(tet4_mesh)).VolumeCount == len(tet4_mesh.volumes)
 
 
 def test_tet10_has_mid_nodes_and_the_cad_volume(box):

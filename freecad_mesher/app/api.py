@@ -39,8 +39,7 @@ def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progr
     metric = _checked_metric(algorithm, metric)
     volume_mesh = MeshRequest(shape, parameters, preferences.executable_path() or None,
                               _mesher_metric(metric, parameters)).run(progress, should_cancel)
-    femmesh = _checked_femmesh(volume_mesh, group_plan(volume_mesh, analysis, part_obj), {},
-                               lambda: parameters.min_size)
+    femmesh = _femmesh(volume_mesh, group_plan(volume_mesh, analysis, part_obj), {})
     obj = _new_mesh_object(doc, part_obj, parameters, algorithm, metric)
     try:
         _store_result(obj, femmesh, volume_mesh)
@@ -92,8 +91,16 @@ class MeshRequest:
     metric: object = None  # None: the interleaved mesher; else the anisotropic one's metric
 
     def run(self, progress=None, should_cancel=None):
-        return mesh_shape(self.shape, self.parameters, progress=progress,
-                          should_cancel=should_cancel, executable=self.executable, metric=self.metric)
+        """The VolumeMesh, its face nodes checked against FreeCAD's own search (here, in the
+        worker thread of a GUI run: seconds on a part of a few thousand boundary nodes)."""
+        volume_mesh = mesh_shape(self.shape, self.parameters, progress=progress,
+                                 should_cancel=should_cancel, executable=self.executable, metric=self.metric)
+        try:
+            check_constraint_nodes(volume_mesh, progress)
+        except MeshingError as error:
+            edges = volume_mesh.inventory.source.Edges
+            raise MeshingError(f"{error}{small_feature_hint(edges, self.parameters.min_size)}") from None
+        return volume_mesh
 
 
 def prepare_mesh(mesh_obj):
@@ -135,20 +142,12 @@ def store_mesh(mesh_obj, volume_mesh):
     """Write a computed VolumeMesh into the object (FemMesh, groups, statistics)."""
     named_groups = named_groups_of(mesh_obj)
     plan = group_plan(volume_mesh, _analysis_of(mesh_obj), mesh_obj.Shape, named_groups)
-    femmesh = _checked_femmesh(volume_mesh, plan, named_groups, lambda: parameters_of(mesh_obj).min_size)
-    _store_result(mesh_obj, femmesh, volume_mesh)
+    _store_result(mesh_obj, _femmesh(volume_mesh, plan, named_groups), volume_mesh)
 
 
-def _checked_femmesh(volume_mesh, plan, named_groups, min_size):
-    """The FemMesh, its constraint nodes checked; `min_size()` gives the hint's min_size, asked only
-    on failure (from the object it reads the size field file again)."""
+def _femmesh(volume_mesh, plan, named_groups):
     femmesh = build_femmesh(volume_mesh, plan)
     add_edge_and_vertex_groups(femmesh, volume_mesh, named_groups)
-    try:
-        check_constraint_nodes(femmesh, volume_mesh)
-    except MeshingError as error:
-        edges = volume_mesh.inventory.source.Edges
-        raise MeshingError(f"{error}{small_feature_hint(edges, min_size())}") from None
     return femmesh
 
 

@@ -1,5 +1,6 @@
 """Checks every mesh passes before it reaches the document: a mesh that fails one is an error
 with the reason, never a silently wrong CalculiX input."""
+import Fem
 import numpy as np
 
 from ..core.errors import MeshingError
@@ -9,6 +10,7 @@ from .volume_mesh import TO_NATIVE_TET10
 
 # A straight-sided (1st order) mesh cuts the chords of curved faces; curved tet10 follow them.
 _VOLUME_TOLERANCE = {"1st": 0.05, "2nd": 0.005}
+_NODES_PER_SEARCH = 300
 
 
 def check_volume_mesh(volume_mesh, inventory):
@@ -41,19 +43,35 @@ def check_volume_mesh(volume_mesh, inventory):
     return per_solid
 
 
-def check_constraint_nodes(femmesh, volume_mesh):
+def check_constraint_nodes(volume_mesh, progress=None):
     """FreeCAD's own getNodesByFace, the search constraints use, must find every node of each of
-    the user's faces (a face split where another solid touches it has the nodes of its parts)."""
+    the user's faces (a face split where another solid touches it has the nodes of its parts).
+
+    Asked of FemMeshes holding a face's nodes only, a few hundred at a time: its test is per node
+    (inside the face's box, then a BRepExtrema distance under the face's tolerance), so the answer
+    is the full mesh's, while each call holds Python's lock for well under a second (about 1 ms a
+    node: 6.8 s for the 13 faces of the bracket at 4 mm) and a GUI run's worker thread lets the
+    panel update in between.
+    """
     inventory = volume_mesh.inventory
-    for number, face in enumerate(inventory.source.Faces, start=1):
+    faces = inventory.source.Faces
+    for number, face in enumerate(faces, start=1):
+        if progress is not None:
+            progress("check", number - 1, len(faces), f"nodes FreeCAD finds on Face{number}")
         patches = inventory.meshed_numbers("Face", number)
-        expected = set((volume_mesh.nodes_of_patches(patches) + 1).tolist())
-        if not expected:
+        expected = volume_mesh.nodes_of_patches(patches)
+        if not len(expected):
             continue
-        missed = expected - set(femmesh.getNodesByFace(face))
+        found = set()
+        for start in range(0, len(expected), _NODES_PER_SEARCH):
+            probe = Fem.FemMesh()
+            for node in expected[start:start + _NODES_PER_SEARCH].tolist():
+                probe.addNode(*volume_mesh.nodes[node].tolist(), node + 1)
+            found.update(probe.getNodesByFace(face))
+        missed = len(expected) - len(found)
         if missed:
             raise MeshingError(
-                f"{len(missed)} of the {len(expected)} mesh nodes on Face{number} are farther from the "
+                f"{missed} of the {len(expected)} mesh nodes on Face{number} are farther from the "
                 f"face than its tolerance, so constraints on Face{number} would miss them"
             )
 

@@ -1,0 +1,54 @@
+"""The check every mesh passes before it reaches a document (app/self_check.py): FreeCAD's own
+getNodesByFace, which constraints use, finds every node of every face; a node off its face is
+an error naming the face. make_mesh runs it on every mesh."""
+import pytest
+
+import Part
+
+from conftest import add_part
+from freecad_mesher import make_mesh
+from freecad_mesher.app.pipeline import mesh_shape
+from freecad_mesher.app.self_check import check_constraint_nodes
+from freecad_mesher.core.errors import MeshingError
+from freecad_mesher.core.parameters import MeshParameters
+
+
+@pytest.fixture(scope="module")
+def box_mesh():
+    return mesh_shape(Part.makeBox(10, 10, 10), MeshParameters(max_size=2.0, element_order="1st"))
+
+
+def test_every_face_node_is_found(box_mesh):
+    check_constraint_nodes(box_mesh)
+
+
+def test_a_node_off_its_face_is_named(box_mesh):
+    # Face1 of a box is x = 0: move one of its interior nodes 0.1 mm into the solid.
+    faces = box_mesh.inventory.source.Faces
+    assert abs(faces[0].BoundBox.XMax) < 1e-12
+    on_face = box_mesh.nodes_of_patches(box_mesh.inventory.meshed_numbers("Face", 1))
+    inside = [n for n in on_face if 0.5 < box_mesh.nodes[n, 1] < 9.5 and 0.5 < box_mesh.nodes[n, 2] < 9.5]
+    moved = box_mesh.nodes.copy()
+    moved[inside[0], 0] = 0.1
+    original, box_mesh.nodes = box_mesh.nodes, moved
+    try:
+        with pytest.raises(MeshingError, match=f"1 of the {len(on_face)} mesh nodes on Face1 are farther"):
+            check_constraint_nodes(box_mesh)
+    finally:
+        box_mesh.nodes = original
+
+
+def test_progress_names_each_face(box_mesh):
+    phases = []
+    check_constraint_nodes(box_mesh, lambda phase, done, total, text: phases.append((phase, done, total, text)))
+    assert phases[0] == ("check", 0, 6, "nodes FreeCAD finds on Face1")
+    assert [done for _, done, _, _ in phases] == list(range(6))
+
+
+def test_make_mesh_runs_it(doc):
+    part = add_part(doc, Part.makeBox(10, 10, 10))
+    phases = []
+    make_mesh(doc, part, max_size=4.0, element_order="1st",
+              progress=lambda phase, done, total, text: phases.append((phase, text)))
+    assert [text for phase, text in phases if phase == "check"] == [
+        f"nodes FreeCAD finds on Face{n}" for n in range(1, 7)]
