@@ -10,6 +10,7 @@ from .volume_mesh import TO_NATIVE_TET10
 
 # A straight-sided (1st order) mesh cuts the chords of curved faces; curved tet10 follow them.
 _VOLUME_TOLERANCE = {"1st": 0.05, "2nd": 0.005}
+# Nodes per getNodesByFace call in check_constraint_nodes: about 0.3 s of Python's lock each.
 _NODES_PER_SEARCH = 300
 
 

@@ -17,8 +17,8 @@ import freecad_mesher
 from PySide import QtCore, QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
-from driver_support import (Driver, child, child_processes, descendants, double_click_tree_item,  # noqa: E402
-                            find_widget, task_button)
+from driver_support import (Driver, child, child_processes, dead_wrappers, descendants,  # noqa: E402
+                            double_click_tree_item, find_widget, task_button)
 
 Buttons = QtGui.QDialogButtonBox
 PANEL = "MeshInterleavedPanel"
@@ -216,6 +216,9 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
                  str(region.CharacteristicLength))
 
     driver.step("mesh group on the top face")
+    dead = dead_wrappers()
+    driver.check("no wrapper of a deleted widget outlives the closed panels (FEM's next panel could get one)",
+                 not dead, dead)
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, box.Name, top)
     toolbar_action(window, "FEM Mesher", "Mesh group").trigger()

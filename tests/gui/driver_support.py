@@ -5,6 +5,7 @@ spinning that loop (processEvents) until a condition holds or a timeout passes. 
 thread writes the result and ends the process if the whole script overstays, so a hang fails
 the test instead of blocking it.
 """
+import gc
 import json
 import os
 import threading
@@ -12,6 +13,11 @@ import time
 import traceback
 
 from PySide import QtCore, QtGui
+
+try:  # FreeCAD 1.x on Qt 6
+    import shiboken6 as shiboken
+except ImportError:  # FreeCAD 0.20 on Qt 5
+    import shiboken2 as shiboken
 
 
 class Driver:
@@ -129,6 +135,14 @@ def descendants(root, widget_class=QtGui.QWidget, object_name=None):
     return [widget for widget in QtGui.QApplication.allWidgets()
             if isinstance(widget, widget_class) and (root is None or root.isAncestorOf(widget))
             and (object_name is None or widget.objectName() == object_name)]
+
+
+def dead_wrappers():
+    """Class names of the Python wrappers still alive whose Qt object is gone (see descendants)."""
+    QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
+    gc.collect()
+    return sorted(type(o).__name__ for o in gc.get_objects()
+                  if isinstance(o, QtCore.QObject) and not shiboken.isValid(o))
 
 
 def child(root, widget_class=QtGui.QWidget, object_name=None):
