@@ -216,7 +216,10 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
                  str(region.CharacteristicLength))
 
     driver.step("mesh group on the top face")
-    dead = dead_wrappers()
+    dead, since = dead_wrappers(), time.monotonic()
+    while dead and time.monotonic() - since < 3:  # one a finishing job still holds goes with it
+        driver.spin(0.1)
+        dead = dead_wrappers()
     driver.check("no wrapper of a deleted widget outlives the closed panels (FEM's next panel could get one)",
                  not dead, dead)
     FreeCADGui.Selection.clearSelection()

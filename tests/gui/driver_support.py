@@ -130,10 +130,12 @@ def descendants(root, widget_class=QtGui.QWidget, object_name=None):
     address comes back through one: FreeCAD FEM's mesh group panel then fails in its __init__
     with "Internal C++ object (PySide2.QtWidgets.QWidget) already deleted". The main window
     lives all session, so every panel searched from it left such wrappers behind.
-    QApplication.allWidgets() keeps no reference.
+    QApplication.allWidgets() keeps no reference. It can still hand back a dead wrapper that
+    something else keeps (a panel object not yet collected): those are skipped, not asked.
     """
     return [widget for widget in QtGui.QApplication.allWidgets()
-            if isinstance(widget, widget_class) and (root is None or root.isAncestorOf(widget))
+            if shiboken.isValid(widget) and isinstance(widget, widget_class)
+            and (root is None or root.isAncestorOf(widget))
             and (object_name is None or widget.objectName() == object_name)]
 
 
