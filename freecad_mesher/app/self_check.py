@@ -65,9 +65,10 @@ def check_constraint_nodes(volume_mesh, progress=None):
             continue
         found = set()
         for start in range(0, len(expected), _NODES_PER_SEARCH):
+            chunk = expected[start:start + _NODES_PER_SEARCH]
             probe = Fem.FemMesh()
-            for node in expected[start:start + _NODES_PER_SEARCH].tolist():
-                probe.addNode(*volume_mesh.nodes[node].tolist(), node + 1)
+            for node, (x, y, z) in zip(chunk.tolist(), volume_mesh.nodes[chunk].tolist()):
+                probe.addNode(x, y, z, node + 1)
             found.update(probe.getNodesByFace(face))
         missed = len(expected) - len(found)
         if missed:

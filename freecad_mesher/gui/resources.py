@@ -28,8 +28,9 @@ def load_form(name):
     Works around stale Python wrappers: a wrapper that Python still holds when Qt deletes its
     widget (findChildren on the main window makes the window's wrapper hold every one it returns,
     and taking a signal attribute of a loaded widget holds that one: a macro, another add-on, or
-    once our own panel and GUI test driver) stays registered under the freed address, and a new widget at a reused address comes back through such a wrapper: a plain
-    QWidget without its signals (`stop_button.clicked` fails), or one Shiboken believes deleted.
+    once our own panel and GUI test driver) stays registered under the freed address, and a new
+    widget at a reused address comes back through such a wrapper: a plain QWidget without its
+    signals (`stop_button.clicked` fails), or one Shiboken believes deleted.
     The first kind is wrapped again as the class Qt says it is. For the second no address can
     be had, so the form is loaded anew while the spoilt one, never shown, is kept for good so
     that its addresses are not handed out again.
