@@ -119,6 +119,14 @@ def test_first_order_mesh_and_analysis_replacement(doc):
     assert freecad_mesher.parameters_of(second).min_size == pytest.approx(3.5 / 50)
 
 
+def test_half_cylinder_whose_flat_face_crosses_the_circle_centres(doc):
+    """A border point of the flat face at a semicircle's centre has no single nearest point on
+    that semicircle (OCC's projection raises there); the crease search must still place it."""
+    half = Part.makeCylinder(3, 20, FreeCAD.Vector(0, 0, 0), FreeCAD.Vector(1, 0, 0), 180)
+    mesh = freecad_mesher.make_mesh(doc, add_part(doc, half), max_size=2.0, element_order="1st")
+    assert json.loads(mesh.MeshStatistics)["native"]["mesh_volume"] == pytest.approx(half.Volume, rel=0.02)
+
+
 def test_same_seed_gives_the_same_mesh(doc):
     part = add_part(doc, parts.cylinder(), "Cylinder")
     meshes = [freecad_mesher.make_mesh(doc, part, max_size=1.5, element_order="1st", seed=3)

@@ -156,6 +156,20 @@ def test_touching_solids_are_made_to_share_their_faces(doc):
     assert set(volume_groups(femmesh)) == {"Solid1", "Solid2"}
 
 
+def test_solids_that_touch_nowhere_mesh_each_on_its_own(doc):
+    """Two rings apart (FreeCAD's constraint_centrif example has such a compound): the general
+    fuse leaves both unchanged, and each gets its own mesh volume."""
+    def ring(z):
+        return Part.makeCylinder(10, 3, FreeCAD.Vector(0, 0, z)).cut(Part.makeCylinder(6, 3, FreeCAD.Vector(0, 0, z)))
+    compound = Part.makeCompound([ring(0), ring(5)])
+    mesh = freecad_mesher.make_mesh(doc, add_part(doc, compound), max_size=2.0, element_order="1st")
+    stats = json.loads(mesh.MeshStatistics)["native"]
+    assert stats["interface_faces"] == []
+    for number, solid in enumerate(compound.Solids, start=1):
+        assert stats["mesh_volume_per_solid"][str(number)] == pytest.approx(solid.Volume, rel=0.01)
+    assert set(volume_groups(mesh.FemMesh)) == {"Solid1", "Solid2"}
+
+
 def test_overlapping_solids_are_fragmented_on_request(doc):
     boxes = Part.makeCompound([Part.makeBox(10, 10, 10), Part.makeBox(10, 10, 10, FreeCAD.Vector(5, 0, 0))])
     part = add_part(doc, boxes)

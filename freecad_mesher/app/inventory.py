@@ -119,6 +119,8 @@ def _shared_face_shape(shape, fragment_overlaps):
     """The shape whose solids share their coincident faces, and its map back to `shape`."""
     solids = shape.Solids
     fused, pieces = solids[0].generalFuse(solids[1:])
+    # generalFuse lists no pieces for a solid it left unchanged (one touching no other solid).
+    pieces = [own or [solid] for own, solid in zip(pieces, solids)]
     overlaps = _overlaps(solids)
     if overlaps and not fragment_overlaps:
         (i, j, volume), more = overlaps[0], len(overlaps) - 1
@@ -243,7 +245,10 @@ def edge_parameter(edge, point):
     """Parameter on `edge` of the point of its bounded curve closest to `point`."""
     first, last = edge.ParameterRange
     curve = edge.Curve
-    parameter = curve.parameter(point)
+    try:
+        parameter = curve.parameter(point)
+    except Part.OCCError:  # no one nearest point on the whole curve: the centre of a circle
+        return _nearest_parameter(edge, point)
     if curve.isPeriodic():
         period = curve.period()
         while parameter < first - 1e-12:
@@ -254,6 +259,17 @@ def edge_parameter(edge, point):
         return parameter
     # Outside the bounded edge: the nearer end is the closest point.
     return first if (edge.valueAt(first) - point).Length <= (edge.valueAt(last) - point).Length else last
+
+
+def _nearest_parameter(edge, point):
+    """edge_parameter by the bounded edge's own distance search (one of several nearest points)."""
+    _, _, supports = edge.distToShape(Part.Vertex(point))
+    kind, index, parameter = supports[0][:3]
+    if kind == "Edge":
+        return parameter
+    first, last = edge.ParameterRange
+    end = edge.Vertexes[index].Point
+    return first if (edge.valueAt(first) - end).Length <= (edge.valueAt(last) - end).Length else last
 
 
 def distance_to_edge(edge, point):
