@@ -27,7 +27,14 @@ def new_static_analysis(doc, material="Steel", youngs_modulus="210000 MPa", pois
 
 
 def run_static_analysis(analysis, working_dir):
-    """Write the input, run ccx and load the results; raises CalculixError with the reason."""
+    """Write the input, run ccx and load the results; the last result object (the last
+    increment's). Raises CalculixError with the reason."""
+    return run_analysis(analysis, working_dir)[-1]
+
+
+def run_analysis(analysis, working_dir):
+    """Run the analysis's CalculiX solver of any analysis type; its result objects, one per
+    increment or eigenmode. Raises CalculixError with the reason."""
     os.makedirs(working_dir, exist_ok=True)
     fea = ccxtools.FemToolsCcx(analysis=analysis)
     fea.update_objects()
@@ -42,4 +49,4 @@ def run_static_analysis(analysis, working_dir):
     results = [o for o in analysis.Group if o.isDerivedFrom("Fem::FemResultObject")]
     if not results:
         raise CalculixError(f"CalculiX produced no result; see {fea.inp_file_name} and ccx's output")
-    return results[-1]
+    return results
