@@ -1,14 +1,17 @@
 """The check every mesh passes before it reaches a document (app/self_check.py): FreeCAD's own
 getNodesByFace, which constraints use, finds every node of every face; a node off its face is
 an error naming the face. make_mesh runs it on every mesh."""
+import re
+
 import pytest
 
+import FreeCAD
 import Part
 
 from conftest import add_part
 from freecad_mesher import make_mesh
 from freecad_mesher.app.pipeline import mesh_shape
-from freecad_mesher.app.self_check import check_constraint_nodes
+from freecad_mesher.app.self_check import check_constraint_nodes, small_feature_hint
 from freecad_mesher.core.errors import MeshingError
 from freecad_mesher.core.parameters import MeshParameters
 
@@ -52,3 +55,20 @@ def test_make_mesh_runs_it(doc):
               progress=lambda phase, done, total, text: phases.append((phase, text)))
     assert [text for phase, text in phases if phase == "check"] == [
         f"nodes FreeCAD finds on Face{n}" for n in range(1, 7)]
+
+
+def test_the_failure_hint_names_faces_narrower_than_min_size():
+    """A marking embossed 2 micrometres on a face (as on FreeCAD's Idflibs SMD parts, whose
+    snapping fails there) has walls 0.002 mm wide and edges 0.002 mm long: both are named."""
+    body = Part.makeBox(3, 2, 1)
+    marking = Part.makeBox(1, 0.2, 0.002, FreeCAD.Vector(1, 0.9, 1))
+    shape = body.fuse(marking).Solids[0]
+    hint = small_feature_hint(shape, min_size=0.005)
+    walls = [n for n, face in enumerate(shape.Faces, start=1) if abs(face.BoundBox.ZLength - 0.002) < 1e-9]
+    assert len(walls) == 4
+    assert "4 edge(s) shorter than min_size = 0.005 mm" in hint
+    assert "4 face(s) narrower than it: " in hint
+    for number in walls:  # 2 area / perimeter: 0.002 for the long walls, 0.00198 for the short
+        assert re.search(rf"Face{number} \(about 0.00(2|198) mm wide\)", hint)
+    assert "Part > Defeaturing" in hint
+    assert small_feature_hint(body, min_size=0.005) == ""

@@ -98,8 +98,8 @@ class MeshRequest:
         try:
             check_constraint_nodes(volume_mesh, progress)
         except MeshingError as error:
-            edges = volume_mesh.inventory.source.Edges
-            raise MeshingError(f"{error}{small_feature_hint(edges, self.parameters.min_size)}") from None
+            hint = small_feature_hint(volume_mesh.inventory.source, self.parameters.min_size)
+            raise MeshingError(f"{error}{hint}") from None
         return volume_mesh
 
 

@@ -162,7 +162,7 @@ def _mesh_in(folder, inventory, surface, native_call, parameters, report, should
         volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
         per_solid = check_volume_mesh(volume_mesh, inventory)
     except MeshingError as error:
-        hint = merge_failure_hint(stats) or small_feature_hint(inventory.edges, parameters.min_size)
+        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, parameters.min_size)
         raise type(error)(f"{error}{hint}") from None
     stats["mesh_volume"] = sum(per_solid.values())
     stats["cad_volume"] = sum(solid.Volume for solid in inventory.solids)

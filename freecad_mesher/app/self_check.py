@@ -78,13 +78,25 @@ def check_constraint_nodes(volume_mesh, progress=None):
             )
 
 
-def small_feature_hint(edges, min_size):
-    """A sentence naming the edges shorter than min_size (features the mesher cannot resolve,
-    the usual cause of a failed check), or "" when there are none."""
-    short = [(number, edge.Length) for number, edge in enumerate(edges, start=1)
+def small_feature_hint(shape, min_size):
+    """A sentence naming the edges shorter than min_size and the faces narrower than it
+    (features the mesher cannot resolve, the usual cause of a failed check: a marking embossed
+    a few micrometres on a component's face makes both), or "" when there are none."""
+    short = [(number, edge.Length) for number, edge in enumerate(shape.Edges, start=1)
              if not edge.Degenerated and edge.Length < min_size]
-    if not short:
+    narrow = [(number, width) for number, width in enumerate(map(_face_width, shape.Faces), start=1)
+              if width < min_size]
+    found = [f"{len(short)} edge(s) shorter than min_size = {min_size:g} mm: "
+             + ", ".join(f"Edge{n} ({length:.3g} mm)" for n, length in short[:5])] if short else []
+    found += [f"{len(narrow)} face(s) narrower than it: "
+              + ", ".join(f"Face{n} (about {width:.3g} mm wide)" for n, width in narrow[:5])] if narrow else []
+    if not found:
         return ""
-    listed = ", ".join(f"Edge{n} ({length:.3g} mm)" for n, length in short[:5])
-    return (f". The part has {len(short)} edge(s) shorter than min_size = {min_size:g} mm: {listed};"
-            f" remove such slivers (Part > Defeaturing) or lower min_size")
+    return (f". The part has {'; and '.join(found)};"
+            f" remove such features (Part > Defeaturing) or lower min_size")
+
+
+def _face_width(face):
+    """2 area / perimeter: the width of a long strip, half the side of a square."""
+    perimeter = sum(edge.Length for edge in face.Edges)
+    return 2.0 * face.Area / perimeter if perimeter > 0 else 0.0
