@@ -1,12 +1,13 @@
 """From the native output to the finite-element mesh: snapped nodes, tet4 or curved tet10, in
 SMESH node order, with the boundary faces and the nodes of each CAD face.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..core.edge_removal import remove_inverting_edges
 from ..core.errors import MeshingError
+from ..core.flat_caps import flat_caps_removed
 from ..core.quality import quality_report, signed_volumes
 from ..core.second_order import tet10_jacobians, tet_edges
 from .snap_repair import repaired_interior
@@ -44,6 +45,7 @@ class VolumeMesh:
 
 
 def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
+    native_mesh = _without_flat_caps(native_mesh, native_stats)
     location = locate_boundary_vertices(native_mesh)
     points = snapped_vertices(native_mesh, location, inventory)
     tets = native_mesh.tetrahedra
@@ -73,6 +75,17 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
     return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, solids, quality, native_stats)
+
+
+def _without_flat_caps(native_mesh, native_stats):
+    tets, tet_refs, triangles, triangle_refs, removed = flat_caps_removed(
+        np.asarray(native_mesh.vertices, dtype=float), native_mesh.tetrahedra, native_mesh.tetrahedron_refs,
+        native_mesh.triangles, native_mesh.triangle_refs)
+    native_stats["flat_caps_removed"] = removed
+    if not removed:
+        return native_mesh
+    return replace(native_mesh, tetrahedra=tets, tetrahedron_refs=tet_refs, triangles=triangles,
+                   triangle_refs=triangle_refs)
 
 
 _REMOVAL_ROUNDS = 3

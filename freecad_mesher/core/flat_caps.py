@@ -1,0 +1,107 @@
+"""Removal of flat boundary caps from the native output.
+
+Where two creases run parallel closer than min_size (the walls of a marking embossed a few
+micrometres on a face), the mesher can leave a tet whose four vertices lie on the two creases:
+two of its faces are boundary triangles on the wall between them, the other two are interior,
+and its volume is zero to rounding. Snapping then turns it inside out. Such a tet is only the
+other diagonal of a planar quad of the boundary: taking it out and making its two interior faces
+the boundary triangles (same CAD face) changes no node, no volume and no crease.
+"""
+import numpy as np
+
+from .quality import signed_volumes
+
+# A tet this flat against its longest edge (a regular one has 0.118) is a rounding artefact:
+# its smallest dihedral angle is under 1e-5 degrees.
+_FLATNESS = 1e-9
+_FACES = ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))  # face i is opposite corner i
+
+
+def flat_caps_removed(points, tets, tet_refs, triangles, triangle_refs):
+    """(tets, tet_refs, triangles, triangle_refs, number removed) without the flat caps."""
+    removed_total = 0
+    while True:
+        candidates = _flat_tets(points, tets)
+        if not len(candidates):
+            break
+        tets, tet_refs, triangles, triangle_refs, removed = _remove_caps(
+            points, tets, tet_refs, triangles, triangle_refs, candidates)
+        removed_total += removed
+        if not removed:
+            break
+    return tets, tet_refs, triangles, triangle_refs, removed_total
+
+
+def _flat_tets(points, tets):
+    corners = points[tets]
+    longest = np.max([np.linalg.norm(corners[:, i] - corners[:, j], axis=1)
+                      for i in range(4) for j in range(i + 1, 4)], axis=0)
+    return np.flatnonzero(np.abs(signed_volumes(points, tets)) <= _FLATNESS * longest ** 3)
+
+
+def _remove_caps(points, tets, tet_refs, triangles, triangle_refs, candidates):
+    near = np.flatnonzero(np.isin(tets, tets[candidates]).any(axis=1))
+    owners = {}  # sorted face -> tets near the candidates holding it
+    for t in near.tolist():
+        for face in _FACES:
+            owners.setdefault(_key(tets[t], face), []).append(t)
+    boundary = {tuple(sorted(tri)): k for k, tri in enumerate(triangles.tolist())}
+    boundary_edges = {tuple(sorted(e)) for tri in triangles.tolist() for e in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0]))}
+    outward = _boundary_orientation(points, tets, triangles, owners, boundary)
+    drop_tets, drop_triangles, new_triangles, new_refs = set(), set(), [], []
+    for t in candidates.tolist():
+        faces = [_key(tets[t], face) for face in _FACES]
+        on_boundary = [f for f in faces if f in boundary]
+        inner = [f for f in faces if f not in boundary]
+        if len(on_boundary) != 2 or any(len(owners[f]) != 1 for f in on_boundary):
+            continue  # not a cap with two outer faces (an interface triangle has two tets)
+        if triangle_refs[boundary[on_boundary[0]]] != triangle_refs[boundary[on_boundary[1]]]:
+            continue
+        if any(len(owners[f]) != 2 or set(owners[f]) & drop_tets for f in inner):
+            continue
+        new_diagonal = tuple(sorted(set(inner[0]) & set(inner[1])))
+        if new_diagonal in boundary_edges:
+            continue  # the surface would pinch there
+        drop_tets.add(t)
+        drop_triangles.update(boundary[f] for f in on_boundary)
+        for f in inner:
+            neighbour = next(n for n in owners[f] if n != t)
+            new_triangles.append(_oriented(points, f, tets[neighbour], outward))
+            new_refs.append(triangle_refs[boundary[on_boundary[0]]])
+    if not drop_tets:
+        return tets, tet_refs, triangles, triangle_refs, 0
+    keep_tets = np.setdiff1d(np.arange(len(tets)), sorted(drop_tets))
+    keep_triangles = np.setdiff1d(np.arange(len(triangles)), sorted(drop_triangles))
+    triangles = np.vstack([triangles[keep_triangles], np.array(new_triangles, dtype=triangles.dtype)])
+    triangle_refs = np.concatenate([triangle_refs[keep_triangles], np.array(new_refs, dtype=triangle_refs.dtype)])
+    return tets[keep_tets], tet_refs[keep_tets], triangles, triangle_refs, len(drop_tets)
+
+
+def _key(tet, face):
+    return tuple(sorted(int(tet[i]) for i in face))
+
+
+def _side(points, triangle, apex):
+    a, b, c = (points[i] for i in triangle)
+    return np.dot(np.cross(b - a, c - a), points[apex] - a)
+
+
+def _boundary_orientation(points, tets, triangles, owners, boundary):
+    """True if the native boundary triangles face away from their tet (decided on the
+    best-shaped triangle-tet pair near the caps, not on a flat one)."""
+    best, sign = 0.0, 1.0
+    for key, k in boundary.items():
+        for t in owners.get(key, ()):
+            apex = next(int(v) for v in tets[t] if v not in key)
+            side = _side(points, triangles[k].tolist(), apex)
+            if abs(side) > best:
+                best, sign = abs(side), side
+    return sign < 0
+
+
+def _oriented(points, face, neighbour, outward):
+    apex = next(int(v) for v in neighbour if v not in face)
+    triangle = list(face)
+    if (_side(points, triangle, apex) < 0) != outward:
+        triangle[1], triangle[2] = triangle[2], triangle[1]
+    return triangle
