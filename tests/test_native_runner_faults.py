@@ -6,6 +6,8 @@ mesher on a real part.
 """
 import os
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
@@ -13,7 +15,7 @@ import pytest
 import Part
 
 import freecad_mesher
-from conftest import add_part
+from conftest import REPOSITORY, add_part
 from freecad_mesher.core.errors import (
     InvalidGeometryError, MesherCrashedError, MesherExecutableError, MeshingCancelledError,
     MeshingLimitError)
@@ -65,6 +67,38 @@ def test_cancel_kills_the_process_at_once(tmp_path):
                    progress=lambda *line: seen.append(line), should_cancel=lambda: bool(seen))
     assert time.monotonic() - started < 5
     assert seen[0] == ("refine", 1, 10, "working")
+
+
+def test_the_mesher_dies_with_the_process_that_started_it(tmp_path):
+    """A FreeCAD killed mid-run (no finally runs) must not leave the mesher running on."""
+    marker = tmp_path / "mesher.pid"
+    mesher = fake_mesher(tmp_path, f"echo $$ > {marker}; exec sleep 60")
+    script = (f"import sys; sys.path.insert(0, {str(REPOSITORY)!r}); "
+              f"from freecad_mesher.core.native_runner import run_mesher; run_mesher([], executable={mesher!r})")
+    parent = subprocess.Popen([sys.executable, "-c", script])
+    try:
+        deadline = time.monotonic() + 30
+        while not (marker.exists() and marker.read_text().strip()) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        child = int(marker.read_text())
+        parent.kill()
+        parent.wait()
+        deadline = time.monotonic() + 5
+        while _alive(child) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _alive(child)
+    finally:
+        if parent.poll() is None:
+            parent.kill()
+
+
+def _alive(pid):
+    """Running, not only a zombie waiting for init to reap it."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
 
 
 def test_exit_codes_map_to_the_side_at_fault(tmp_path):

@@ -3,6 +3,7 @@
 The protocol is in native/README.md: PROGRESS lines and one STATS line on stdout, one
 `ERROR <kind>: <message>` line on stderr, and an exit code saying whose fault a failure is.
 """
+import ctypes
 import json
 import os
 import queue
@@ -80,6 +81,10 @@ def find_executable(explicit_path=None, program=TETRAHEDRAL_PROGRAM):
     return path
 
 
+# Linux's prctl, looked up here: after the fork, in the child, only async-signal-safe work is done.
+_PRCTL = getattr(ctypes.CDLL(None, use_errno=True), "prctl", None)
+_PR_SET_PDEATHSIG = 1
+
 def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
                time_limit_s=None, memory_limit_mb=None, program=TETRAHEDRAL_PROGRAM):
     """Run `program` (fcm-tet or fcm-aniso) with `arguments`; return its STATS dict or raise a
@@ -96,7 +101,7 @@ def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
         stdin=subprocess.DEVNULL,
         text=True,
         errors="replace",  # a non-UTF-8 byte (a path, a section name) must not kill a reader
-        preexec_fn=_limit_memory(memory_limit_mb),
+        preexec_fn=_child_setup(memory_limit_mb),
         start_new_session=True,  # a kill reaches the mesher and nothing else
     )
     lines = queue.Queue()
@@ -194,15 +199,21 @@ def _error_line(stderr_lines):
     return (kind, text) if separator and " " not in kind else (None, chosen)
 
 
-def _limit_memory(memory_limit_mb):
-    if memory_limit_mb is None:
-        return None
-    limit = memory_limit_mb * 1024 * 1024
+def _child_setup(memory_limit_mb):
+    """What the mesher process does before it execs: die with the process that started it (a
+    FreeCAD killed or closed mid-run leaves no mesher running on), then take its memory limit."""
+    parent = os.getpid()
+    limit = memory_limit_mb * 1024 * 1024 if memory_limit_mb is not None else None
 
-    def apply_limit():
-        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    def setup():
+        if _PRCTL is not None:
+            _PRCTL(_PR_SET_PDEATHSIG, signal.SIGKILL)
+            if os.getppid() != parent:  # the parent died before the line above
+                os._exit(1)
+        if limit is not None:
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 
-    return apply_limit
+    return setup
 
 
 def _kill(process):
