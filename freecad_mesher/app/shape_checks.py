@@ -45,16 +45,18 @@ def _check_nothing_outside_the_solids(inventory):
 class _ThinFeature:
     faces: tuple  # inventory face numbers
     gap: float
-    kind: str  # "wall" (material between the faces) or "slit" (air between them)
+    kind: str  # "wall" (material between the faces), "slit" (air between them) or "gap" (between solids)
     area: float  # of the smaller face
+    between: str = ""  # the two solids of a gap, as words
 
 
 def _check_no_feature_thinner_than_min_size(inventory, parameters):
-    """Two faces of one solid that share no edge or vertex yet face each other closer than
-    min_size: the restricted Delaunay refinement cannot separate them, so it refines to
-    min_size everywhere near them and then leaves part of the solid unmeshed."""
-    found = [feature for solid in inventory.solids
-             for feature in _thin_features(inventory, solid, parameters.min_size)]
+    """Two faces that share no edge or vertex yet face each other closer than min_size, in one
+    solid or in two: the restricted Delaunay refinement cannot separate them, so it refines to
+    min_size everywhere near them and then leaves part of the solid unmeshed (or, between two
+    solids, refines on for as long as it is let: FreeCAD's Idflibs inductor RLF_12545, whose
+    terminals stand 0.01 mm off its body, made 80k vertices in 7 minutes and went on)."""
+    found = _thin_features(inventory, parameters.min_size)
     if not found:
         return
     thinnest = min(found, key=lambda feature: feature.gap)
@@ -62,49 +64,56 @@ def _check_no_feature_thinner_than_min_size(inventory, parameters):
     more = f" ({len(found) - 1} more face pair(s) like it)" if len(found) > 1 else ""
     needed = dataclasses.replace(parameters, max_size=thinnest.gap, min_size=None, facet_distance=None)
     estimate = needed.estimated_tets(thinnest.area * thinnest.gap)
+    remedy = ("make the solids touch or move them apart" if thinnest.kind == "gap"
+              else f"thicken or remove the {thinnest.kind} (e.g. Part > Defeaturing)")
     raise InvalidGeometryError(
         f"Face{first} and Face{second} face each other {thinnest.gap:.3g} mm apart (a {thinnest.kind} "
-        f"{thinnest.gap:.3g} mm thick){more}, less than min_size = {parameters.min_size:g} mm, so the "
-        f"mesher cannot separate them. Meshing it needs min_size below {thinnest.gap:.3g} mm (with "
+        f"{thinnest.gap:.3g} mm thick{thinnest.between}){more}, less than min_size = {parameters.min_size:g} mm, "
+        f"so the mesher cannot separate them. Meshing it needs min_size below {thinnest.gap:.3g} mm (with "
         f"the default min_size, max_size below {50 * thinnest.gap:.3g} mm) and elements that small "
         f"across the {thinnest.kind}: about {estimate:.2g} tetrahedra there "
-        f"(max_tets = {parameters.max_tets}); otherwise thicken or remove the {thinnest.kind} "
-        f"(e.g. Part > Defeaturing)"
+        f"(max_tets = {parameters.max_tets}); otherwise {remedy}"
     )
 
 
-def _thin_features(inventory, solid, min_size):
+def _thin_features(inventory, min_size):
     number_of = {face.hashCode(): number for number, face in enumerate(inventory.faces, start=1)}
-    faces = [_FaceToCompare(number_of[face.hashCode()], face, min_size) for face in solid.Faces]
+    solids = [[_FaceToCompare(number_of[face.hashCode()], face, solid_number, min_size) for face in solid.Faces]
+              for solid_number, solid in enumerate(inventory.solids, start=1)]
+    pairs = [pair for faces in solids for pair in combinations(faces, 2)]
+    pairs += [(a, b) for one, other in combinations(solids, 2) for a in one for b in other]
     features = []
-    for a, b in combinations(faces, 2):
+    for a, b in pairs:
         if a.vertices & b.vertices or not a.reach.intersect(b.box):
             continue
         try:
-            gap, pairs, _ = a.face.distToShape(b.face)
+            gap, points, _ = a.face.distToShape(b.face)
             # gap 0: the faces intersect, which the native PSC validation names.
             if not 0.0 < gap < min_size:
                 continue
-            point_a, point_b = pairs[0]
+            point_a, point_b = points[0]
             normal_a, normal_b = _outward_normal(a.face, point_a), _outward_normal(b.face, point_b)
         except Part.OCCError:
             continue  # OCC cannot measure this pair; the mesher's own checks still apply
         if normal_a.dot(normal_b) > _OPPOSITE_NORMALS_COSINE:
             continue
+        if a.solid != b.solid:
+            kind = "gap"
+        else:  # seen from face a, a wall's other side lies behind its outward normal
+            kind = "wall" if (point_b - point_a).dot(normal_a) <= 0.0 else "slit"
         features.append(_ThinFeature(
-            faces=(a.number, b.number), gap=gap,
-            # Seen from face a, a wall's other side lies behind its outward normal.
-            kind="wall" if (point_b - point_a).dot(normal_a) <= 0.0 else "slit",
-            area=min(a.face.Area, b.face.Area)))
+            faces=(a.number, b.number), gap=gap, kind=kind, area=min(a.face.Area, b.face.Area),
+            between=f" between Solid{a.solid} and Solid{b.solid}" if kind == "gap" else ""))
     return features
 
 
 class _FaceToCompare:
     """What the pair loop needs of a face, computed once (BoundBox is rebuilt on every access)."""
 
-    def __init__(self, number, face, min_size):
+    def __init__(self, number, face, solid, min_size):
         self.number = number
         self.face = face
+        self.solid = solid
         self.vertices = {vertex.hashCode() for vertex in face.Vertexes}
         self.box = face.BoundBox
         self.reach = face.BoundBox
