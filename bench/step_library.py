@@ -1,0 +1,107 @@
+"""FreeCAD's own STEP library (Mod/Idf/Idflibs) meshed by ours, Gmsh and Netgen at one size.
+
+    bench/.venv/bin/python bench/step_library.py [--parts 1210,RLF] [--divisor 15]
+                                                 [--meshers ours,gmsh,netgen] [--timeout 300]
+
+Each part at h = its bounding-box diagonal / divisor: ours through make_mesh (tet10, defaults,
+so every self-check applies), Gmsh (2nd order, MeshSizeFromCurvature 12, as FreeCAD's Gmsh
+objects) and Netgen (1st order, OCC input). Each run is its own process with a time limit, so a
+peer that hangs or crashes costs one row. Prints one row per part and mesher: tets and seconds,
+or the failure.
+"""
+import argparse
+import glob
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPOSITORY / "tests"))
+import conftest  # noqa: E402,F401  (FreeCAD paths, the checkout first)
+
+LIBRARY = f"{conftest.FREECAD_SHARE}/Mod/Idf/Idflibs"
+
+# One run of one mesher: argv = [path, h]; prints "OK <tets> <seconds>" or "FAILED <reason>".
+RUNS = {
+    "ours": """
+import sys, time
+sys.path.insert(0, {tests!r})
+import conftest, FreeCAD, Part, freecad_mesher
+doc = FreeCAD.newDocument("Part")
+part = doc.addObject("Part::Feature", "Part")
+part.Shape = Part.read(sys.argv[1])
+doc.recompute()
+start = time.perf_counter()
+try:
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=float(sys.argv[2]))
+    quality = freecad_mesher.quality_of(mesh)
+    print(f"OK {{mesh.FemMesh.VolumeCount}} {{time.perf_counter() - start:.1f}} min dihedral {{quality.min_dihedral:.2f}}")
+except Exception as error:
+    print(f"FAILED {{type(error).__name__}}: {{error}}"[:400])
+""",
+    "gmsh": """
+import sys, time
+import gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.model.occ.importShapes(sys.argv[1])
+gmsh.model.occ.synchronize()
+gmsh.option.setNumber("Mesh.CharacteristicLengthMax", float(sys.argv[2]))
+gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 12)
+gmsh.option.setNumber("Mesh.ElementOrder", 2)
+start = time.perf_counter()
+try:
+    gmsh.model.mesh.generate(3)
+    print(f"OK {sum(len(t) for t in gmsh.model.mesh.getElements(3)[1])} {time.perf_counter() - start:.1f}")
+except Exception as error:
+    print(f"FAILED {error}"[:400])
+""",
+    "netgen": """
+import sys, time
+from netgen.occ import OCCGeometry
+start = time.perf_counter()
+try:
+    mesh = OCCGeometry(sys.argv[1]).GenerateMesh(maxh=float(sys.argv[2]))
+    print(f"OK {len(mesh.Elements3D())} {time.perf_counter() - start:.1f}")
+except Exception as error:
+    print(f"FAILED {error}"[:400])
+""",
+}
+
+
+def diagonal(path):
+    import Part
+    return Part.read(path).BoundBox.DiagonalLength
+
+
+def run(mesher, path, size, timeout):
+    script = RUNS[mesher].format(tests=str(REPOSITORY / "tests")) if mesher == "ours" else RUNS[mesher]
+    try:
+        done = subprocess.run([sys.executable, "-c", script, path, repr(size)], capture_output=True,
+                              text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return f"no answer within {timeout} s"
+    answer = [line for line in done.stdout.splitlines() if line.startswith(("OK", "FAILED"))]
+    return answer[-1] if answer else f"died (exit {done.returncode}): {done.stderr.strip()[-200:]}"
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--parts", default="", help="comma-separated name fragments; all if empty")
+    parser.add_argument("--divisor", type=float, default=15.0)
+    parser.add_argument("--meshers", default="ours,gmsh,netgen")
+    parser.add_argument("--timeout", type=float, default=300.0, help="seconds per run")
+    options = parser.parse_args()
+    paths = sorted(glob.glob(f"{LIBRARY}/*.stp"))
+    if options.parts:
+        paths = [p for p in paths if any(k in os.path.basename(p) for k in options.parts.split(","))]
+    for path in paths:
+        size = diagonal(path) / options.divisor
+        for mesher in options.meshers.split(","):
+            print(f"{os.path.basename(path):30s} h {size:8.4g} {mesher:6s} {run(mesher, path, size, options.timeout)}",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
