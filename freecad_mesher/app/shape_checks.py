@@ -47,7 +47,7 @@ class _ThinFeature:
     gap: float
     kind: str  # "wall" (material between the faces), "slit" (air between them) or "gap" (between solids)
     area: float  # of the smaller face
-    between: str = ""  # the two solids of a gap, as words
+    solids: tuple  # the solid numbers of the two faces
 
 
 def _check_no_feature_thinner_than_min_size(inventory, parameters):
@@ -64,11 +64,12 @@ def _check_no_feature_thinner_than_min_size(inventory, parameters):
     more = f" ({len(found) - 1} more face pair(s) like it)" if len(found) > 1 else ""
     needed = dataclasses.replace(parameters, max_size=thinnest.gap, min_size=None, facet_distance=None)
     estimate = needed.estimated_tets(thinnest.area * thinnest.gap)
+    between = " between Solid{} and Solid{}".format(*thinnest.solids) if thinnest.kind == "gap" else ""
     remedy = ("make the solids touch or move them apart" if thinnest.kind == "gap"
               else f"thicken or remove the {thinnest.kind} (e.g. Part > Defeaturing)")
     raise InvalidGeometryError(
         f"Face{first} and Face{second} face each other {thinnest.gap:.3g} mm apart (a {thinnest.kind} "
-        f"{thinnest.gap:.3g} mm thick{thinnest.between}){more}, less than min_size = {parameters.min_size:g} mm, "
+        f"{thinnest.gap:.3g} mm thick{between}){more}, less than min_size = {parameters.min_size:g} mm, "
         f"so the mesher cannot separate them. Meshing it needs min_size below {thinnest.gap:.3g} mm (with "
         f"the default min_size, max_size below {50 * thinnest.gap:.3g} mm) and elements that small "
         f"across the {thinnest.kind}: about {estimate:.2g} tetrahedra there "
@@ -103,7 +104,7 @@ def _thin_features(inventory, min_size):
             kind = "wall" if (point_b - point_a).dot(normal_a) <= 0.0 else "slit"
         features.append(_ThinFeature(
             faces=(a.number, b.number), gap=gap, kind=kind, area=min(a.face.Area, b.face.Area),
-            between=f" between Solid{a.solid} and Solid{b.solid}" if kind == "gap" else ""))
+            solids=(a.solid, b.solid)))
     return features
 
 

@@ -46,8 +46,7 @@ def _remove_caps(points, tets, tet_refs, triangles, triangle_refs, candidates):
         for face in _FACES:
             owners.setdefault(_key(tets[t], face), []).append(t)
     boundary = {tuple(sorted(tri)): k for k, tri in enumerate(triangles.tolist())}
-    boundary_edges = {tuple(sorted(e)) for tri in triangles.tolist() for e in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0]))}
-    outward = _boundary_orientation(points, tets, triangles, owners, boundary)
+    boundary_edges = {tuple(sorted(edge)) for a, b, c in triangles.tolist() for edge in ((a, b), (b, c), (c, a))}
     drop_tets, drop_triangles, new_triangles, new_refs = set(), set(), [], []
     for t in candidates.tolist():
         faces = [_key(tets[t], face) for face in _FACES]
@@ -66,7 +65,7 @@ def _remove_caps(points, tets, tet_refs, triangles, triangle_refs, candidates):
         drop_triangles.update(boundary[f] for f in on_boundary)
         for f in inner:
             neighbour = next(n for n in owners[f] if n != t)
-            new_triangles.append(_oriented(points, f, tets[neighbour], outward))
+            new_triangles.append(_outward(points, f, tets[neighbour]))
             new_refs.append(triangle_refs[boundary[on_boundary[0]]])
     if not drop_tets:
         return tets, tet_refs, triangles, triangle_refs, 0
@@ -86,22 +85,11 @@ def _side(points, triangle, apex):
     return np.dot(np.cross(b - a, c - a), points[apex] - a)
 
 
-def _boundary_orientation(points, tets, triangles, owners, boundary):
-    """True if the native boundary triangles face away from their tet (decided on the
-    best-shaped triangle-tet pair near the caps, not on a flat one)."""
-    best, sign = 0.0, 1.0
-    for key, k in boundary.items():
-        for t in owners.get(key, ()):
-            apex = next(int(v) for v in tets[t] if v not in key)
-            side = _side(points, triangles[k].tolist(), apex)
-            if abs(side) > best:
-                best, sign = abs(side), side
-    return sign < 0
-
-
-def _oriented(points, face, neighbour, outward):
+def _outward(points, face, neighbour):
+    """`face` ordered so that its normal points away from the tet it is left on: boundary
+    triangles of the native output are outward (native/README.md)."""
     apex = next(int(v) for v in neighbour if v not in face)
     triangle = list(face)
-    if (_side(points, triangle, apex) < 0) != outward:
+    if _side(points, triangle, apex) > 0:
         triangle[1], triangle[2] = triangle[2], triangle[1]
     return triangle

@@ -85,6 +85,7 @@ def find_executable(explicit_path=None, program=TETRAHEDRAL_PROGRAM):
 _PRCTL = getattr(ctypes.CDLL(None, use_errno=True), "prctl", None)
 _PR_SET_PDEATHSIG = 1
 
+
 def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
                time_limit_s=None, memory_limit_mb=None, program=TETRAHEDRAL_PROGRAM):
     """Run `program` (fcm-tet or fcm-aniso) with `arguments`; return its STATS dict or raise a
