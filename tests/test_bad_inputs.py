@@ -80,11 +80,13 @@ ERRORS = {
                                "holds Edge13 outside its solid"),
     "solid and a loose vertex": (lambda: box_with_loose(Part.Vertex(20, 0, 0)),
                                  "holds Vertex9 outside its solid"),
-    # As FreeCAD's Idflibs inductor RLF_12545, whose terminals stand 0.01 mm off its body.
-    "solids 0.01 mm apart": (lambda: Part.makeCompound([Part.makeBox(10, 10, 5),
-                                                        Part.makeBox(4, 10, 5, FreeCAD.Vector(10.01, 0, 0))]),
-                             r"Face2 and Face7 face each other 0.01 mm apart \(a gap 0.01 mm thick between "
-                             r"Solid1 and Solid2\), less than min_size = 0.04 mm.*make the solids touch"),
+    # Two boxes 0.01 mm apart, both glued to a plate on top: one solid group, so the gap is in it.
+    "solids 0.01 mm apart that touch elsewhere": (
+        lambda: Part.makeCompound([Part.makeBox(10, 10, 5), Part.makeBox(4, 10, 5, FreeCAD.Vector(10.01, 0, 0)),
+                                   Part.makeBox(14.01, 10, 2, FreeCAD.Vector(0, 0, 5))]),
+        r"Face\d+ and Face\d+ face each other 0.01 mm apart \(a gap 0.01 mm thick between "
+        r"Solid1 and Solid2\)( \(\d+ more face pair\(s\) like it\))?, less than min_size = 0.04 mm"
+        r".*make the solids touch"),
 }
 
 

@@ -165,9 +165,45 @@ def test_solids_that_touch_nowhere_mesh_each_on_its_own(doc):
     mesh = freecad_mesher.make_mesh(doc, add_part(doc, compound), max_size=2.0, element_order="1st")
     stats = json.loads(mesh.MeshStatistics)["native"]
     assert stats["interface_faces"] == []
+    assert stats["solid_group_runs"] == 2
     for number, solid in enumerate(compound.Solids, start=1):
         assert stats["mesh_volume_per_solid"][str(number)] == pytest.approx(solid.Volume, rel=0.01)
     assert set(volume_groups(mesh.FemMesh)) == {"Solid1", "Solid2"}
+
+
+def tets_per_solid(mesh):
+    return {name: len(ids) for name, ids in volume_groups(mesh.FemMesh).items()}
+
+
+def test_a_gap_far_under_min_size_between_solids_that_touch_nowhere_is_not_meshed(doc):
+    """Two boxes 0.01 mm apart (as FreeCAD's Idflibs inductor RLF_12545, whose terminals stand
+    0.01 mm off its body): meshed apart, each gets as many tets as when meshed on its own, where
+    one run over both had to resolve the gap (and went on refining for minutes)."""
+    boxes = [Part.makeBox(10, 10, 5), Part.makeBox(4, 10, 5, FreeCAD.Vector(10.01, 0, 0))]
+    mesh = freecad_mesher.make_mesh(doc, add_part(doc, Part.makeCompound(boxes), "Both"), max_size=2.0,
+                                    element_order="1st")
+    alone = [freecad_mesher.make_mesh(doc, add_part(doc, box, f"Alone{n}"), max_size=2.0, element_order="1st")
+             for n, box in enumerate(boxes, start=1)]
+    counts = tets_per_solid(mesh)
+    for number, single in enumerate(alone, start=1):
+        assert counts[f"Solid{number}"] == pytest.approx(single.FemMesh.VolumeCount, rel=0.15)
+    solid_nodes = [{n for v in ids for n in mesh.FemMesh.getElementNodes(v)}
+                   for _, ids in sorted(volume_groups(mesh.FemMesh).items())]
+    assert not solid_nodes[0] & solid_nodes[1]
+
+
+def test_local_sizes_reach_the_solid_group_they_name(doc):
+    """Three boxes apart, one run each: Solid3 and a face of Solid2 get their own sizes although
+    in its run Solid3 is subdomain 1."""
+    boxes = Part.makeCompound([Part.makeBox(6, 6, 6, FreeCAD.Vector(10 * k, 0, 0)) for k in range(3)])
+    part = add_part(doc, boxes)
+    face_of_solid2 = next(n for n, face in enumerate(boxes.Faces, start=1)
+                          if abs(face.CenterOfMass.x - 10.0) < 1e-9)  # its x = 10 side
+    mesh = freecad_mesher.make_mesh(doc, part, max_size=2.0, element_order="1st",
+                                    local_sizes=[("Solid", 3, 0.7), ("Face", face_of_solid2, 0.7)])
+    counts = tets_per_solid(mesh)
+    assert counts["Solid3"] > 8 * counts["Solid1"]
+    assert counts["Solid1"] * 1.5 < counts["Solid2"] < counts["Solid3"]
 
 
 def test_overlapping_solids_are_fragmented_on_request(doc):

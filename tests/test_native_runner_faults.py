@@ -58,6 +58,16 @@ def test_a_hang_is_stopped_by_the_time_limit(tmp_path):
     assert time.monotonic() - started < 5
 
 
+def test_runs_that_share_a_time_limit_count_it_from_the_first(tmp_path):
+    """The runs of several solid groups share time_limit_s: a run started 10 s into a 10.5 s
+    limit is stopped after half a second."""
+    started = time.monotonic()
+    with pytest.raises(MeshingLimitError, match="time_limit_s = 10.5"):
+        run_mesher([], executable=fake_mesher(tmp_path, "exec sleep 60"), time_limit_s=10.5,
+                   started=started - 10.0)
+    assert time.monotonic() - started < 5
+
+
 def test_cancel_kills_the_process_at_once(tmp_path):
     seen = []
     script = "echo 'PROGRESS refine 1 10 working'; exec sleep 60"

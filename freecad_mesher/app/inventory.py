@@ -9,6 +9,9 @@ face is one patch between two subdomains. Solids that only touch (coincident fac
 the same B-rep face, e.g. a compound of two stacked boxes) are made to share their faces by
 OCC's general fuse (BOPAlgo, what BooleanFragments runs); the faces of that working shape are
 then mapped back to the user's faces by position, so groups and checks keep the user's names.
+Solids that share nothing at all, not even a vertex, fall into separate solid groups, each
+meshed on its own (as Gmsh and Netgen mesh every solid): the space between them is not meshed
+and no gap between them has to be resolved.
 Solids that overlap are an error naming them, unless fragment_overlaps asks for the general
 fuse's fragments to be meshed as the solids.
 """
@@ -31,6 +34,8 @@ class BrepInventory:
     vertices: list
     face_edges: dict = field(default_factory=dict)  # face number -> edge numbers bounding it
     face_solids: dict = field(default_factory=dict)  # face number -> solid numbers (1 or 2; 0 if loose)
+    # solid numbers, ascending, of each set of solids connected by shared faces, edges or vertices
+    solid_groups: list = field(default_factory=list)
     source: object = None  # the user's shape; numbers in references and groups are its own
     # entity kind -> {number in `shape` -> numbers in `source`}; absent when shape is source
     source_numbers: dict = field(default_factory=dict)
@@ -89,6 +94,7 @@ def take_inventory(shape, fragment_overlaps=False):
                               source=shape, source_numbers=source_numbers)
     inventory.face_edges = _face_edge_numbers(inventory)
     inventory.face_solids = _face_solid_numbers(inventory)
+    inventory.solid_groups = _solid_groups(inventory)
     return inventory
 
 
@@ -222,6 +228,30 @@ def _face_solid_numbers(inventory):
                 f"Face{number} is shared by {len(solids)} solids "
                 f"({', '.join(f'Solid{s}' for s in solids)}); a face can separate two solids only")
     return face_solids
+
+
+def _solid_groups(inventory):
+    """The solids connected through shared B-rep vertices (a shared face or edge has them too)."""
+    group_of = list(range(len(inventory.solids) + 1))  # union-find over solid numbers
+
+    def root(solid):
+        while group_of[solid] != solid:
+            group_of[solid] = group_of[group_of[solid]]
+            solid = group_of[solid]
+        return solid
+
+    owners = {}  # vertex hash -> [(vertex, solid number)]
+    for number, solid in enumerate(inventory.solids, start=1):
+        for vertex in solid.Vertexes:
+            entries = owners.setdefault(vertex.hashCode(), [])
+            for other_vertex, other in entries:
+                if other_vertex.isSame(vertex):
+                    group_of[root(number)] = root(other)
+            entries.append((vertex, number))
+    groups = {}
+    for number in range(1, len(inventory.solids) + 1):
+        groups.setdefault(root(number), []).append(number)
+    return sorted(groups.values())
 
 
 def _face_edge_numbers(inventory):

@@ -1,10 +1,12 @@
 """The whole data path for one shape, independent of any document (so a failure touches none):
 
-inventory -> tagged tessellation -> fcm-tet subprocess -> snapping and curving -> VolumeMesh
+inventory -> tagged tessellation -> fcm-tet subprocess (one per solid group) -> snapping and curving
+-> VolumeMesh
 """
 import dataclasses
 import os
 import tempfile
+import time
 
 import numpy as np
 
@@ -18,6 +20,8 @@ from .curvature_sizes import curvature_local_sizes
 from .inventory import take_inventory
 from .self_check import check_volume_mesh, small_feature_hint
 from .shape_checks import check_shape
+from .solid_groups import (group_label, local_sizes_of_group, merged_native_meshes, merged_native_stats,
+                           with_part_solid_names)
 from .tessellation import tessellate
 from .volume_mesh import build_volume_mesh
 
@@ -53,18 +57,18 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
                               _finer_solids(inventory, local_sizes), _box_of(inventory))
     if field is None:
-        def native_call(folder):
-            return isotropic_call(folder, local_sizes, parameters, executable)
+        def native_call(folder, sizes):
+            return isotropic_call(folder, sizes, parameters, executable)
     else:
-        def native_call(folder):
+        def native_call(folder, sizes):
             return anisotropic_call(folder, field, inventory, parameters)
     report("tessellation", 0, 1, "tessellating faces and edges")
     surface = tessellate(inventory, parameters.max_size)
     if work_dir is not None:
         os.makedirs(work_dir, exist_ok=True)
-        return _mesh_in(work_dir, inventory, surface, native_call, parameters, report, should_cancel)
+        return _mesh_in(work_dir, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
     with tempfile.TemporaryDirectory(prefix="freecad_mesher_") as folder:
-        return _mesh_in(folder, inventory, surface, native_call, parameters, report, should_cancel)
+        return _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
 
 
 def meshed_local_sizes(inventory, local_sizes):
@@ -132,28 +136,9 @@ def isotropic_call(folder, local_sizes, parameters, executable):
     return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
 
 
-def _mesh_in(folder, inventory, surface, native_call, parameters, report, should_cancel):
-    input_path = os.path.join(folder, "input.mesh")
-    output_path = os.path.join(folder, "output.mesh")
-    try:
-        write_mesh(input_path, surface.to_medit())
-        call = native_call(folder)
-    except OSError as error:
-        raise MeshingError(
-            f"cannot write the mesher input in {folder}: {error}; free disk space there or "
-            f"point TMPDIR elsewhere") from None
-    stats = run_mesher(
-        [input_path, output_path, *call.arguments],
-        executable=call.executable,
-        program=call.program,
-        progress=report,
-        should_cancel=should_cancel,
-        time_limit_s=parameters.time_limit_s,
-        memory_limit_mb=parameters.memory_limit_mb,
-    )
-    native_mesh = read_mesh(output_path)
-    if len(native_mesh.tetrahedra) == 0:
-        raise MesherCrashedError("the mesher returned no tetrahedra")
+def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel):
+    native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes, parameters,
+                                      report, should_cancel)
     _stop_if_cancelled(should_cancel)
     report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
     stats["tessellation_deflection"] = surface.deflection
@@ -174,6 +159,63 @@ def _mesh_in(folder, inventory, surface, native_call, parameters, report, should
     volume_mesh.inventory = inventory
     _stop_if_cancelled(should_cancel)
     return volume_mesh
+
+
+def _native_runs(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel):
+    """(native output mesh, its STATS): one run for a part whose solids all hang together, else
+    one run per solid group (solid_groups.py) in a subfolder each, merged."""
+    groups = inventory.solid_groups
+    if len(groups) == 1:
+        return _native_run(folder, surface, native_call, local_sizes, parameters, report, should_cancel,
+                           time.monotonic())
+    started = time.monotonic()
+    meshes, runs_stats = [], []
+    for number, solids in enumerate(groups, start=1):
+        label = group_label(inventory, solids)
+        group_surface = surface.of_solids(solids)
+
+        def group_report(phase, done, total, text, prefix=f"{label} ({number} of {len(groups)}): "):
+            report(phase, done, total, prefix + text)
+        try:
+            mesh, stats = _native_run(
+                os.path.join(folder, f"solid_group{number}"), group_surface, native_call,
+                local_sizes_of_group(local_sizes, group_surface, solids), parameters, group_report,
+                should_cancel, started)
+        except MeshingCancelledError:
+            raise
+        except MeshingError as error:
+            raise type(error)(f"meshing {label}, which touches no other solid: "
+                              f"{with_part_solid_names(str(error), solids)}") from None
+        meshes.append(mesh)
+        runs_stats.append(stats)
+    return merged_native_meshes(meshes, groups), merged_native_stats(runs_stats)
+
+
+def _native_run(folder, surface, native_call, local_sizes, parameters, report, should_cancel, started):
+    input_path = os.path.join(folder, "input.mesh")
+    output_path = os.path.join(folder, "output.mesh")
+    try:
+        os.makedirs(folder, exist_ok=True)
+        write_mesh(input_path, surface.to_medit())
+        call = native_call(folder, local_sizes)
+    except OSError as error:
+        raise MeshingError(
+            f"cannot write the mesher input in {folder}: {error}; free disk space there or "
+            f"point TMPDIR elsewhere") from None
+    stats = run_mesher(
+        [input_path, output_path, *call.arguments],
+        executable=call.executable,
+        program=call.program,
+        progress=report,
+        should_cancel=should_cancel,
+        time_limit_s=parameters.time_limit_s,
+        memory_limit_mb=parameters.memory_limit_mb,
+        started=started,
+    )
+    native_mesh = read_mesh(output_path)
+    if len(native_mesh.tetrahedra) == 0:
+        raise MesherCrashedError("the mesher returned no tetrahedra")
+    return native_mesh, stats
 
 
 def _stop_if_cancelled(should_cancel):

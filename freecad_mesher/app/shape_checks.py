@@ -52,10 +52,10 @@ class _ThinFeature:
 
 def _check_no_feature_thinner_than_min_size(inventory, parameters):
     """Two faces that share no edge or vertex yet face each other closer than min_size, in one
-    solid or in two: the restricted Delaunay refinement cannot separate them, so it refines to
-    min_size everywhere near them and then leaves part of the solid unmeshed (or, between two
-    solids, refines on for as long as it is let: FreeCAD's Idflibs inductor RLF_12545, whose
-    terminals stand 0.01 mm off its body, made 80k vertices in 7 minutes and went on)."""
+    solid or in two of one solid group: the restricted Delaunay refinement cannot separate them, so
+    it refines to min_size everywhere near them and then leaves part of the solid unmeshed (or,
+    between two solids, refines on for as long as it is let: FreeCAD's Idflibs inductor RLF_12545,
+    when its solids were meshed together, made 80k vertices in 7 minutes and went on)."""
     found = _thin_features(inventory, parameters.min_size)
     if not found:
         return
@@ -82,7 +82,9 @@ def _thin_features(inventory, min_size):
     solids = [[_FaceToCompare(number_of[face.hashCode()], face, solid_number, min_size) for face in solid.Faces]
               for solid_number, solid in enumerate(inventory.solids, start=1)]
     pairs = [pair for faces in solids for pair in combinations(faces, 2)]
-    pairs += [(a, b) for one, other in combinations(solids, 2) for a in one for b in other]
+    # Between solids only within a solid group: other groups are meshed apart (solid_groups.py).
+    pairs += [(a, b) for group in inventory.solid_groups for one, other in combinations(group, 2)
+              for a in solids[one - 1] for b in solids[other - 1]]
     features = []
     for a, b in pairs:
         if a.vertices & b.vertices or not a.reach.intersect(b.box):

@@ -35,6 +35,31 @@ class TaggedSurface:
     def is_single_solid(self):
         return all(sides == (1, 0) for sides in self.patch_sides.values())
 
+    def of_solids(self, solids):
+        """The surface of `solids` alone (a solid group, sharing no point with the other solids),
+        its solids numbered 1.. in the order given, as the native mesher wants its subdomains."""
+        local = {solid: number for number, solid in enumerate(solids, start=1)}
+        patch_sides = {patch: tuple(local.get(side, 0) for side in sides)
+                       for patch, sides in self.patch_sides.items() if local.keys() & set(sides)}
+        keep = np.isin(self.patch_ids, list(patch_sides))
+        used = np.unique(self.triangles[keep])
+        renumbered = np.full(len(self.points), -1, dtype=np.int64)
+        renumbered[used] = np.arange(len(used))
+        # Welded points are per position: a crease or corner is the group's when its points are.
+        segments = np.isin(self.crease_segments, used).all(axis=1)
+        corners = np.isin(self.corner_vertices, used)
+        return TaggedSurface(
+            points=self.points[used],
+            triangles=renumbered[self.triangles[keep]],
+            patch_ids=self.patch_ids[keep],
+            crease_segments=renumbered[self.crease_segments[segments]].reshape(-1, 2),
+            crease_ids=self.crease_ids[segments],
+            corner_vertices=renumbered[self.corner_vertices[corners]],
+            corner_ids=self.corner_ids[corners],
+            deflection=self.deflection,
+            patch_sides=patch_sides,
+        )
+
     def to_medit(self):
         vertex_refs = np.zeros(len(self.points), dtype=np.int64)
         vertex_refs[self.corner_vertices] = self.corner_ids

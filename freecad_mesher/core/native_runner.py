@@ -87,12 +87,13 @@ _PR_SET_PDEATHSIG = 1
 
 
 def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
-               time_limit_s=None, memory_limit_mb=None, program=TETRAHEDRAL_PROGRAM):
+               time_limit_s=None, memory_limit_mb=None, program=TETRAHEDRAL_PROGRAM, started=None):
     """Run `program` (fcm-tet or fcm-aniso) with `arguments`; return its STATS dict or raise a
     MeshingError.
 
     progress(phase, done, total, text) is called for each progress line; should_cancel() is
-    polled and, when true, the process is killed at once.
+    polled and, when true, the process is killed at once. time_limit_s counts from `started`
+    (time.monotonic(); by default now), so that several runs can share one limit.
     """
     path = find_executable(executable, program)
     process = subprocess.Popen(
@@ -113,7 +114,7 @@ def run_mesher(arguments, executable=None, progress=None, should_cancel=None,
     ]
     for reader in readers:
         reader.start()
-    started = time.monotonic()
+    started = time.monotonic() if started is None else started
     stats = None
     try:
         while True:
