@@ -8,6 +8,7 @@ constraint or a group sees; every accepted move keeps all tets of the vertex pos
 """
 import numpy as np
 
+from ..core.incidence import TetsOfVertex
 from ..core.quality import dihedral_angles, signed_volumes
 
 _STEPS = (0.2, 0.1, 0.05, 0.025)  # of the shortest edge at the vertex
@@ -15,21 +16,20 @@ _TRIES_PER_STEP = 12
 _ROUNDS = 4
 
 
-def repaired_interior(points, tets, movable, native_points, seed=0, angles=None):
+def repaired_interior(points, tets, movable, target, seed=0, angles=None):
     """`points` with interior vertices moved so that, where possible, every tet's smallest
-    dihedral angle is at least the smallest one over `native_points` (the mesh before snapping).
+    dihedral angle is at least `target` (degrees: the smallest one before snapping).
 
     movable: boolean mask of the vertices that may move (interior ones). angles: the dihedral
     angles of `points` if the caller has them. Returns the new points, the number of vertices
     moved and the dihedral angles of the new points (for the quality report)."""
     if angles is None:
         angles = dihedral_angles(points, tets)
-    target = _smallest_native_angle(points, tets, native_points, angles)
     bad = np.flatnonzero(angles.min(axis=1) < target)
     if len(bad) == 0:  # the usual case: nothing to repair, nothing more to compute
         return points, 0, angles
     points, angles = points.copy(), angles.copy()
-    tets_of = _TetsOfVertex(tets)
+    tets_of = TetsOfVertex(tets)
     rng = np.random.default_rng(seed)
     moved = set()
     for _ in range(_ROUNDS):
@@ -43,17 +43,6 @@ def repaired_interior(points, tets, movable, native_points, seed=0, angles=None)
         if len(bad) == 0:
             break
     return points, len(moved), angles
-
-
-def _smallest_native_angle(points, tets, native_points, angles):
-    """The smallest dihedral angle over `native_points`: a tet none of whose vertices snapping
-    moved has the same angles in `angles`, so only the others are measured again."""
-    snapped = np.any(points != native_points, axis=1)
-    touched = snapped[tets].any(axis=1)
-    smallest = [angles[~touched].min()] if not touched.all() else []
-    if touched.any():
-        smallest.append(dihedral_angles(native_points, tets[touched]).min())
-    return float(min(smallest))
 
 
 def _improve_vertex(points, vertex, star, rng):
@@ -82,15 +71,3 @@ def _improve_vertex(points, vertex, star, rng):
                 best_angle, best_position = float(angle), position.copy()
     points[vertex] = original if best_position is None else best_position
     return best_position is not None
-
-
-class _TetsOfVertex:
-    """The indices of the tets incident to a vertex, from one sort of the connectivity."""
-
-    def __init__(self, tets):
-        self._order = np.argsort(tets.ravel(), kind="stable")
-        self._vertex_of_entry = tets.ravel()[self._order]
-
-    def __call__(self, vertex):
-        begin, end = np.searchsorted(self._vertex_of_entry, (vertex, vertex + 1))
-        return self._order[begin:end] // 4

@@ -35,8 +35,8 @@ def locate_boundary_vertices(mesh):
 def snapped_vertices(mesh, location, inventory):
     """Vertex coordinates with corners, crease and patch vertices moved onto the CAD."""
     points = np.array(mesh.vertices, dtype=float)
-    patches_of_vertex = _refs_by_vertex(mesh.triangles, mesh.triangle_refs)
-    creases_of_vertex = _refs_by_vertex(mesh.edges, mesh.edge_refs)
+    patches_of_vertex = refs_by_vertex(mesh.triangles, mesh.triangle_refs)
+    creases_of_vertex = refs_by_vertex(mesh.edges, mesh.edge_refs)
     for index in np.flatnonzero(location.corner):
         points[index] = _vector_tuple(inventory.vertex(int(location.corner[index])).Point)
     for index in np.flatnonzero((location.corner == 0) & (location.crease > 0)):
@@ -66,7 +66,7 @@ def project_onto_face(face, point):
         return _vector_tuple(face.distToShape(Part.Vertex(vector))[1][0][0])
 
 
-def _refs_by_vertex(elements, refs):
+def refs_by_vertex(elements, refs):
     """For each vertex, the set of refs (patch or crease ids) of the elements around it."""
     by_vertex = {}
     for element, ref in zip(elements.tolist(), refs.tolist()):

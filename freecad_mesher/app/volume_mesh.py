@@ -5,13 +5,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..core.boundary_caps import cap_count, caps_removed, flat_caps_removed, poor_caps_removed
 from ..core.edge_removal import remove_inverting_edges
 from ..core.errors import MeshingError
-from ..core.flat_caps import flat_caps_removed
-from ..core.quality import quality_report, signed_volumes
-from ..core.second_order import tet10_jacobians, tet_edges
+from ..core.quality import dihedral_angles, quality_report, signed_volumes
+from ..core.second_order import TET10_EDGES, tet10_jacobians, tet_edges
+from .cad_supports import CadSupports, edge_key
 from .snap_repair import repaired_interior
-from .snapping import locate_boundary_vertices, project_onto_edge, project_onto_face, snapped_vertices
+from .snapping import locate_boundary_vertices, snapped_vertices
+from .tet10_sliding import slide_corners
 
 # SMESH wants (n2-n1)x(n3-n1).(n4-n1) < 0; the native mesher writes positive tets. Swapping
 # corners 2 and 3 flips the sign; the mid-nodes follow (mid(1,2) <-> mid(3,1), mid(2,4) <-> mid(3,4)).
@@ -45,9 +47,18 @@ class VolumeMesh:
 
 
 def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
-    native_mesh = _without_flat_caps(native_mesh, native_stats)
+    crease_edges = {edge_key(a, b) for a, b in native_mesh.edges.tolist()}
+    curved_patches = {n for n in set(native_mesh.triangle_refs.tolist())
+                      if inventory.face(n).Surface.__class__.__name__ != "Plane"}
+    native_caps = cap_count(native_mesh.tetrahedra, native_mesh.triangles, native_mesh.triangle_refs, curved_patches)
+    native_mesh = _without_caps(native_mesh, native_stats, "flat_caps_removed", flat_caps_removed,
+                                native_mesh.vertices, crease_edges)
     location = locate_boundary_vertices(native_mesh)
     points = snapped_vertices(native_mesh, location, inventory)
+    smallest_native_angle = float(dihedral_angles(np.asarray(native_mesh.vertices, dtype=float),
+                                                  native_mesh.tetrahedra).min())
+    native_mesh = _without_caps(native_mesh, native_stats, "poor_caps_removed", poor_caps_removed,
+                                points, crease_edges, smallest_native_angle)
     tets = native_mesh.tetrahedra
     volumes = signed_volumes(points, tets)
     if np.any(volumes <= 0.0):
@@ -57,31 +68,57 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
             f"choose a smaller max_size there"
         )
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
-    points, repaired, angles = repaired_interior(points, tets, interior, native_mesh.vertices)
+    points, repaired, angles = repaired_interior(points, tets, interior, smallest_native_angle)
     native_stats["snap_repair_vertices"] = repaired
-    faces = native_mesh.triangles
     if element_order == "1st":
-        return VolumeMesh(points, tets[:, _TO_SMESH_TET4], faces, native_mesh.triangle_refs,
-                          native_mesh.tetrahedron_refs, quality_report(points, tets, angles), native_stats)
+        volume_mesh = VolumeMesh(points, tets[:, _TO_SMESH_TET4], native_mesh.triangles, native_mesh.triangle_refs,
+                                 native_mesh.tetrahedron_refs, quality_report(points, tets, angles), native_stats)
+    else:
+        volume_mesh = _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats)
+    if "boundary_caps" in native_stats:  # the caps left: the mesher's count, as the swaps changed it
+        left = cap_count(volume_mesh.volumes[:, :4], volume_mesh.faces[:, :3], volume_mesh.face_patches, curved_patches)
+        native_stats["boundary_caps_left"] = max(0, int(native_stats["boundary_caps"]) - native_caps + left)
+    return volume_mesh
 
-    curved_of_edge = _curved_mid_nodes(points, native_mesh, inventory)
-    tets, solids, tet10, mid_nodes, edge_index, removals = _valid_tet10(
-        points, tets, native_mesh.tetrahedron_refs, curved_of_edge, native_mesh)
+
+def _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats):
+    """The curved tet10 mesh: first without the caps that would invert once curved (their two
+    boundary triangles swap diagonals, core/boundary_caps.py), then _valid_tet10."""
+    supports = CadSupports(native_mesh, location, inventory)
+    curved_of_edge = _curved_mid_nodes(points, supports, {})
+    without_caps = _without_caps(native_mesh, native_stats, "curved_caps_removed", caps_removed, points,
+                                 crease_edges, _inverts_when_curved(curved_of_edge))
+    if without_caps is not native_mesh:
+        native_mesh, angles = without_caps, None
+        supports = CadSupports(native_mesh, location, inventory)
+        curved_of_edge = _curved_mid_nodes(points, supports, curved_of_edge)
+    points, tets, solids, tet10, mid_nodes, edge_index, removals, slid = _valid_tet10(
+        points, native_mesh.tetrahedra, native_mesh.tetrahedron_refs, supports, curved_of_edge, native_mesh)
     native_stats["tet10_edge_removals"] = removals
-    quality = quality_report(points, tets, None if removals else angles)
+    native_stats["tet10_corners_slid"] = slid
+    quality = quality_report(points, tets, None if removals or slid else angles)
     nodes = np.vstack([points, mid_nodes])
-    tet10 = tet10[:, _TO_SMESH_TET10]
-    face_mids = np.array([[edge_index[_edge_key(int(f[i]), int(f[j]))] for i, j in _TRIANGLE_EDGES]
+    faces = native_mesh.triangles
+    face_mids = np.array([[edge_index[edge_key(int(f[i]), int(f[j]))] for i, j in _TRIANGLE_EDGES]
                           for f in faces], dtype=np.int64).reshape(-1, 3)
     faces6 = np.hstack([faces, len(points) + face_mids])
-    return VolumeMesh(nodes, tet10, faces6, native_mesh.triangle_refs, solids, quality, native_stats)
+    return VolumeMesh(nodes, tet10[:, _TO_SMESH_TET10], faces6, native_mesh.triangle_refs, solids, quality,
+                      native_stats)
 
 
-def _without_flat_caps(native_mesh, native_stats):
-    tets, tet_refs, triangles, triangle_refs, removed = flat_caps_removed(
-        np.asarray(native_mesh.vertices, dtype=float), native_mesh.tetrahedra, native_mesh.tetrahedron_refs,
-        native_mesh.triangles, native_mesh.triangle_refs)
-    native_stats["flat_caps_removed"] = removed
+def _curved_mid_nodes(points, supports, known):
+    """{(a, b) with a < b: mid-node on the CAD} for the CAD edges of `supports`, from `known` where
+    it has them."""
+    return {key: known[key] if key in known else supports.mid_node(key, points[key[0]], points[key[1]])
+            for key in supports.of_edge}
+
+
+def _without_caps(native_mesh, native_stats, stat, removal, points, *criteria):
+    """native_mesh without the boundary caps `removal` (core/boundary_caps.py) finds at `points`."""
+    tets, tet_refs, triangles, triangle_refs, removed = removal(
+        np.asarray(points, dtype=float), native_mesh.tetrahedra, native_mesh.tetrahedron_refs,
+        native_mesh.triangles, native_mesh.triangle_refs, *criteria)
+    native_stats[stat] = removed
     if not removed:
         return native_mesh
     return replace(native_mesh, tetrahedra=tets, tetrahedron_refs=tet_refs, triangles=triangles,
@@ -91,21 +128,37 @@ def _without_flat_caps(native_mesh, native_stats):
 _REMOVAL_ROUNDS = 3
 
 
-def _valid_tet10(points, tets, solids, curved_of_edge, native_mesh):
+def _inverts_when_curved(curved_of_edge):
+    """is_candidate for caps_removed: the tets whose tet10, CAD mid-nodes curved and the others
+    on their chords, has a non-positive Jacobian."""
+    def inverts(points, tets):
+        nodes = np.empty((len(tets), 10, 3))
+        nodes[:, :4] = points[tets]
+        for k, (i, j) in enumerate(TET10_EDGES):
+            for row, (a, b) in enumerate(tets[:, [i, j]].tolist()):
+                key = edge_key(a, b)
+                nodes[row, 4 + k] = curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
+        return tet10_jacobians(nodes).min(axis=1) <= 0.0
+    return inverts
+
+
+def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     """Mid-nodes for the tets such that no tet10 inverts: CAD mid-nodes curved, free ones
-    untangled, and where that is not enough the interior edges under the inverted elements
-    removed. Returns (tets, solids, the tet10 in native order with mid-nodes numbered after the
-    points, mid-nodes, {edge: mid-node index}, edges removed); raises MeshingError for elements
-    that stay inverted."""
+    untangled, where that is not enough corners slid along the CAD (tet10_sliding.py) and the
+    interior edges under the inverted elements removed. Returns (points, tets, solids, the tet10
+    in native order with mid-nodes numbered after the points, mid-nodes, {edge: mid-node index},
+    edges removed, corners slid); raises MeshingError for elements that stay inverted."""
+    curved_of_edge = dict(curved_of_edge)
+
     def mid_of_edge(a, b):
-        key = _edge_key(a, b)
+        key = edge_key(a, b)
         return curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
 
     def is_fixed_edge(a, b):
-        return _edge_key(a, b) in curved_of_edge
+        return edge_key(a, b) in curved_of_edge
 
-    removals = 0
-    for round_ in range(_REMOVAL_ROUNDS + 1):
+    removals, removal_rounds, slid = 0, 0, None
+    while True:
         edges, edge_of_tet = tet_edges(tets)
         edge_index = {edge: i for i, edge in enumerate(map(tuple, edges.tolist()))}
         curved = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
@@ -116,32 +169,26 @@ def _valid_tet10(points, tets, solids, curved_of_edge, native_mesh):
                 curved[i], on_cad[i] = mid, True
         tet10 = np.hstack([tets, len(points) + edge_of_tet])
         mid_nodes, inverted = _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet)
-        if len(inverted) == 0 or round_ == _REMOVAL_ROUNDS:
+        if len(inverted) == 0:
             break
-        tets, solids, removed = remove_inverting_edges(points, tets, solids, inverted, mid_of_edge, is_fixed_edge)
-        if not removed:
+        removed = 0
+        if removal_rounds < _REMOVAL_ROUNDS:
+            tets, solids, removed = remove_inverting_edges(points, tets, solids, inverted, mid_of_edge,
+                                                           is_fixed_edge)
+            removal_rounds += 1
+            removals += removed
+        if removed:
+            continue
+        if slid is not None:
             break
-        removals += removed
+        # Connectivity changes are spent: slide corners once, then give removal its rounds again.
+        points, _, slid = slide_corners(points, tets, edges, edge_of_tet, mid_nodes, on_cad, inverted, supports)
+        slid = set(slid)
+        curved_of_edge.update({key: supports.mid_node(key, points[key[0]], points[key[1]])
+                               for key in curved_of_edge if key[0] in slid or key[1] in slid})
+        removal_rounds = 0
     _report_inverted(inverted, tet10, native_mesh)
-    return tets, solids, tet10, mid_nodes, edge_index, removals
-
-
-def _edge_key(a, b):
-    return (a, b) if a < b else (b, a)
-
-
-def _curved_mid_nodes(points, native_mesh, inventory):
-    """{(a, b) with a < b: mid-node} for the edges on the CAD: crease edges projected onto their
-    CAD edge, the other edges of boundary and interface triangles onto their CAD face."""
-    curved = {}
-    for (a, b), crease in zip(native_mesh.edges.tolist(), native_mesh.edge_refs.tolist()):
-        curved[_edge_key(a, b)] = project_onto_edge(inventory.edge(crease), 0.5 * (points[a] + points[b]))
-    for triangle, patch in zip(native_mesh.triangles.tolist(), native_mesh.triangle_refs.tolist()):
-        for u, v in _TRIANGLE_EDGES:
-            key = _edge_key(triangle[u], triangle[v])
-            if key not in curved:  # once, although two triangles share the edge
-                curved[key] = project_onto_face(inventory.face(patch), 0.5 * (points[key[0]] + points[key[1]]))
-    return curved
+    return points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid or ())
 
 
 _UNTANGLE_ROUNDS = 20

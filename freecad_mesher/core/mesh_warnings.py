@@ -7,7 +7,8 @@ The mesh is still returned (it is valid for CalculiX): these name what is poor a
 def mesh_warnings(native_stats):
     """Messages for the defects fcm-tet reports but could not remove (empty when there are none)."""
     warnings = []
-    caps = int(native_stats.get("boundary_caps", 0) or 0)
+    # The caps left after the Python side swapped some out (core/boundary_caps.py), if it ran.
+    caps = int(native_stats.get("boundary_caps_left", native_stats.get("boundary_caps", 0)) or 0)
     if caps > 0:
         worst = native_stats.get("min_radius_ratio")
         worst_text = f", radius ratio down to {worst:.3f}" if isinstance(worst, (int, float)) else ""
