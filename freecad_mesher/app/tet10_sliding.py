@@ -21,6 +21,10 @@ from .cad_supports import FIXED, FREE, edge_key
 _STEPS = (0.4, 0.2, 0.1, 0.05, 0.025, 0.0125)  # of the shortest edge at the corner
 _DIRECTIONS = np.vstack([np.eye(3), -np.eye(3)])
 _ROUNDS = 20
+# Corner searches per call, all rounds together: each costs a few hundred CAD projections, and
+# where hundreds of elements stay inverted (the Idflibs capacitor: 228) sliding will not save
+# the mesh; 3000 searches there took 175 s before the same error (about 60 ms each).
+_CORNER_BUDGET = 600
 
 
 def slide_corners(points, tets, edges, edge_of_tet, mids, on_cad, inverted, supports):
@@ -30,14 +34,17 @@ def slide_corners(points, tets, edges, edge_of_tet, mids, on_cad, inverted, supp
     elements_of = TetsOfVertex(tets)
     moved = set()
     targets = np.asarray(inverted)
+    budget = _CORNER_BUDGET
     for _ in range(_ROUNDS):
-        moved_now = [corner for corner in sorted(set(tets[targets].ravel().tolist()))
-                     if supports.of_vertex(corner) != FIXED
-                     and _improve_corner(corner, points, mids, tets, edges, edge_of_tet, on_cad,
-                                         elements_of(corner), supports)]
-        if not moved_now:
-            break
+        corners = [corner for corner in sorted(set(tets[targets].ravel().tolist()))
+                   if supports.of_vertex(corner) != FIXED][:budget]
+        budget -= len(corners)
+        moved_now = [corner for corner in corners
+                     if _improve_corner(corner, points, mids, tets, edges, edge_of_tet, on_cad,
+                                        elements_of(corner), supports)]
         moved.update(moved_now)
+        if not moved_now or budget <= 0:
+            break
         around = np.unique(np.concatenate([elements_of(corner) for corner in moved_now]))
         targets = around[_scaled_worst_jacobian(points, mids, tets[around], edge_of_tet[around]) <= 0.0]
         if len(targets) == 0:
