@@ -66,13 +66,13 @@ def _improve_corner(corner, points, mids, tets, edges, edge_of_tet, on_cad, star
         """(score, mids of the edges at the corner) with the corner at `position`; evaluated
         in points and mids themselves, which are restored before it returns."""
         points[corner] = position
-        trial_mids = mids[at_corner].copy()
+        saved_mids = mids[at_corner].copy()
+        trial_mids = saved_mids.copy()
         for k, (edge, other) in enumerate(zip(at_corner, others)):
             if on_cad[edge]:
                 trial_mids[k] = supports.mid_node(edge_key(corner, int(other)), position, points[other])
             else:
-                trial_mids[k] = mids[edge] + 0.5 * (position - start)
-        saved_mids = mids[at_corner].copy()
+                trial_mids[k] = saved_mids[k] + 0.5 * (position - start)
         mids[at_corner] = trial_mids
         if np.any(signed_volumes(points, star_tets) <= 0.0):
             score = (-np.inf, -np.inf)

@@ -128,6 +128,12 @@ def _without_caps(native_mesh, native_stats, stat, removal, points, *criteria):
 _REMOVAL_ROUNDS = 3
 
 
+def _mid_node(curved_of_edge, points, a, b):
+    """The mid-node of edge ab: on the CAD if it is a CAD edge, else its chord's midpoint."""
+    key = edge_key(a, b)
+    return curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
+
+
 def _inverts_when_curved(curved_of_edge):
     """is_candidate for caps_removed: the tets whose tet10, CAD mid-nodes curved and the others
     on their chords, has a non-positive Jacobian."""
@@ -136,8 +142,7 @@ def _inverts_when_curved(curved_of_edge):
         nodes[:, :4] = points[tets]
         for k, (i, j) in enumerate(TET10_EDGES):
             for row, (a, b) in enumerate(tets[:, [i, j]].tolist()):
-                key = edge_key(a, b)
-                nodes[row, 4 + k] = curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
+                nodes[row, 4 + k] = _mid_node(curved_of_edge, points, a, b)
         return tet10_jacobians(nodes).min(axis=1) <= 0.0
     return inverts
 
@@ -151,8 +156,7 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     curved_of_edge = dict(curved_of_edge)
 
     def mid_of_edge(a, b):
-        key = edge_key(a, b)
-        return curved_of_edge[key] if key in curved_of_edge else 0.5 * (points[a] + points[b])
+        return _mid_node(curved_of_edge, points, a, b)
 
     def is_fixed_edge(a, b):
         return edge_key(a, b) in curved_of_edge
@@ -182,13 +186,13 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
         if slid is not None:
             break
         # Connectivity changes are spent: slide corners once, then give removal its rounds again.
-        points, _, slid = slide_corners(points, tets, edges, edge_of_tet, mid_nodes, on_cad, inverted, supports)
-        slid = set(slid)
-        curved_of_edge.update({key: supports.mid_node(key, points[key[0]], points[key[1]])
-                               for key in curved_of_edge if key[0] in slid or key[1] in slid})
+        points, slid_mids, slid = slide_corners(points, tets, edges, edge_of_tet, mid_nodes, on_cad, inverted,
+                                                supports)
+        for i in np.flatnonzero(on_cad & np.isin(edges, slid).any(axis=1)):  # projected by the slide
+            curved_of_edge[tuple(edges[i].tolist())] = slid_mids[i]
         removal_rounds = 0
     _report_inverted(inverted, tet10, native_mesh)
-    return points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid or ())
+    return points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid or [])
 
 
 _UNTANGLE_ROUNDS = 20
