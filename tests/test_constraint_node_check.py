@@ -25,20 +25,38 @@ def test_every_face_node_is_found(box_mesh):
     check_constraint_nodes(box_mesh)
 
 
-def test_a_node_off_its_face_is_named(box_mesh):
-    # Face1 of a box is x = 0: move one of its interior nodes 0.1 mm into the solid.
+def check_with_nodes_moved_off_face1(box_mesh, offsets, min_size=None):
+    """check_constraint_nodes with interior nodes of Face1 (x = 0) moved `offsets` (mm) into the solid."""
     faces = box_mesh.inventory.source.Faces
     assert abs(faces[0].BoundBox.XMax) < 1e-12
     on_face = box_mesh.nodes_of_patches(box_mesh.inventory.meshed_numbers("Face", 1))
     inside = [n for n in on_face if 0.5 < box_mesh.nodes[n, 1] < 9.5 and 0.5 < box_mesh.nodes[n, 2] < 9.5]
     moved = box_mesh.nodes.copy()
-    moved[inside[0], 0] = 0.1
+    moved[inside[:len(offsets)], 0] = offsets
     original, box_mesh.nodes = box_mesh.nodes, moved
     try:
-        with pytest.raises(MeshingError, match=f"1 of the {len(on_face)} mesh nodes on Face1 are farther"):
-            check_constraint_nodes(box_mesh)
+        check_constraint_nodes(box_mesh, min_size=min_size)
     finally:
         box_mesh.nodes = original
+    return len(on_face)
+
+
+def test_a_node_off_its_face_is_named_with_its_distance(box_mesh):
+    with pytest.raises(MeshingError) as error:
+        check_with_nodes_moved_off_face1(box_mesh, [0.1])
+    on_face = len(box_mesh.nodes_of_patches(box_mesh.inventory.meshed_numbers("Face", 1)))
+    assert str(error.value) == (f"1 of the {on_face} mesh nodes on Face1 are farther from the face than its "
+                                f"tolerance (1e-07 mm), 0.1 mm off it, so constraints on Face1 would miss them")
+
+
+def test_nodes_off_their_face_closer_than_min_size_are_said_to_be_so(box_mesh):
+    """As where the surface mesh ran over a feature under min_size (Idflibs' EPL22 inductor: a
+    crease 0.01 mm from Face7 at min_size 0.037 mm)."""
+    with pytest.raises(MeshingError, match=r"nodes on Face1 are farther from the face than its tolerance "
+                       r"\(1e-07 mm\), 0.01 to 0.02 mm off it, so constraints on Face1 would miss them: the "
+                       r"surface mesh joined Face1 to a feature 0.01 mm from it, under min_size = 0.04 mm, the "
+                       r"smallest size the mesher resolves$"):
+        check_with_nodes_moved_off_face1(box_mesh, [0.02, 0.01], min_size=0.04)
 
 
 def test_progress_names_each_face(box_mesh):

@@ -96,7 +96,7 @@ class MeshRequest:
         volume_mesh = mesh_shape(self.shape, self.parameters, progress=progress,
                                  should_cancel=should_cancel, executable=self.executable, metric=self.metric)
         try:
-            check_constraint_nodes(volume_mesh, progress)
+            check_constraint_nodes(volume_mesh, progress, self.parameters.min_size)
         except MeshingError as error:
             hint = small_feature_hint(volume_mesh.inventory.source, self.parameters.min_size)
             raise MeshingError(f"{error}{hint}") from None

@@ -2,6 +2,7 @@
 with the reason, never a silently wrong CalculiX input."""
 import Fem
 import numpy as np
+import Part
 
 from ..core.errors import MeshingError
 from ..core.quality import signed_volumes
@@ -12,6 +13,8 @@ from .volume_mesh import TO_NATIVE_TET10
 _VOLUME_TOLERANCE = {"1st": 0.05, "2nd": 0.005}
 # Nodes per getNodesByFace call in check_constraint_nodes: about 0.3 s of Python's lock each.
 _NODES_PER_SEARCH = 300
+# Nodes missed on a face whose distance to it the error reports (a distance query each).
+_OFFSETS_MEASURED = 50
 
 
 def check_volume_mesh(volume_mesh, inventory):
@@ -44,7 +47,7 @@ def check_volume_mesh(volume_mesh, inventory):
     return per_solid
 
 
-def check_constraint_nodes(volume_mesh, progress=None):
+def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
     """FreeCAD's own getNodesByFace, the search constraints use, must find every node of each of
     the user's faces (a face split where another solid touches it has the nodes of its parts).
 
@@ -53,6 +56,12 @@ def check_constraint_nodes(volume_mesh, progress=None):
     is the full mesh's, while each call holds Python's lock for well under a second (about 1 ms a
     node: 6.8 s for the 13 faces of the bracket at 4 mm) and a GUI run's worker thread lets the
     panel update in between.
+
+    The error says how far off the nodes are. Nodes off their face by more than its tolerance
+    lie on geometry the surface mesh joined to the face; the error says when that is closer than
+    min_size (the mesher's smallest element). A smaller min_size is no sure cure: where a face
+    meets another at a tangency the gap shrinks to zero (Idflibs' EPL22 inductor at min_size
+    0.005 mm: nodes 8e-5 mm off Face7, where 0.037 left them 0.01 mm off).
     """
     inventory = volume_mesh.inventory
     faces = inventory.source.Faces
@@ -70,12 +79,24 @@ def check_constraint_nodes(volume_mesh, progress=None):
             for node, (x, y, z) in zip(chunk.tolist(), volume_mesh.nodes[chunk].tolist()):
                 probe.addNode(x, y, z, node + 1)
             found.update(probe.getNodesByFace(face))
-        missed = len(expected) - len(found)
+        missed = [node for node in expected.tolist() if node + 1 not in found]
         if missed:
+            offsets = [face.distToShape(Part.Vertex(*volume_mesh.nodes[node]))[0]
+                       for node in missed[:_OFFSETS_MEASURED]]
+            nearest = min(offsets)
+            cause = (f": the surface mesh joined Face{number} to a feature {nearest:.2g} mm from it, under "
+                     f"min_size = {min_size:g} mm, the smallest size the mesher resolves"
+                     if min_size is not None and nearest < min_size else "")
             raise MeshingError(
-                f"{missed} of the {len(expected)} mesh nodes on Face{number} are farther from the "
-                f"face than its tolerance, so constraints on Face{number} would miss them"
+                f"{len(missed)} of the {len(expected)} mesh nodes on Face{number} are farther from the "
+                f"face than its tolerance ({face.Tolerance:g} mm), {_span(offsets)} off it, so "
+                f"constraints on Face{number} would miss them{cause}"
             )
+
+
+def _span(offsets):
+    low, high = min(offsets), max(offsets)
+    return f"{low:.2g} mm" if f"{low:.2g}" == f"{high:.2g}" else f"{low:.2g} to {high:.2g} mm"
 
 
 def small_feature_hint(shape, min_size):

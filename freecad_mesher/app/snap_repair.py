@@ -8,7 +8,7 @@ constraint or a group sees; every accepted move keeps all tets of the vertex pos
 """
 import numpy as np
 
-from ..core.incidence import TetsOfVertex
+from ..core.incidence import TetsHolding
 from ..core.quality import dihedral_angles, signed_volumes
 
 _STEPS = (0.2, 0.1, 0.05, 0.025)  # of the shortest edge at the vertex
@@ -29,7 +29,7 @@ def repaired_interior(points, tets, movable, target, seed=0, angles=None):
     if len(bad) == 0:  # the usual case: nothing to repair, nothing more to compute
         return points, 0, angles
     points, angles = points.copy(), angles.copy()
-    tets_of = TetsOfVertex(tets)
+    tets_of = TetsHolding(tets)
     rng = np.random.default_rng(seed)
     moved = set()
     for _ in range(_ROUNDS):

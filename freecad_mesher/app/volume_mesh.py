@@ -13,7 +13,7 @@ from ..core.second_order import TET10_EDGES, tet10_jacobians, tet_edges
 from .cad_supports import CadSupports, edge_key
 from .snap_repair import repaired_interior
 from .snapping import locate_boundary_vertices, snapped_vertices
-from .tet10_sliding import slide_corners
+from .tet10_sliding import slide_corners, slide_mid_nodes
 
 # SMESH wants (n2-n1)x(n3-n1).(n4-n1) < 0; the native mesher writes positive tets. Swapping
 # corners 2 and 3 flips the sign; the mid-nodes follow (mid(1,2) <-> mid(3,1), mid(2,4) <-> mid(3,4)).
@@ -92,11 +92,12 @@ def _second_order_mesh(points, angles, native_mesh, location, inventory, crease_
         native_mesh, angles = without_caps, None
         supports = CadSupports(native_mesh, location, inventory)
         curved_of_edge = _curved_mid_nodes(points, supports, curved_of_edge)
-    points, tets, solids, tet10, mid_nodes, edge_index, removals, slid = _valid_tet10(
+    points, tets, solids, tet10, mid_nodes, edge_index, removals, corners_slid, mids_slid = _valid_tet10(
         points, native_mesh.tetrahedra, native_mesh.tetrahedron_refs, supports, curved_of_edge, native_mesh)
     native_stats["tet10_edge_removals"] = removals
-    native_stats["tet10_corners_slid"] = slid
-    quality = quality_report(points, tets, None if removals or slid else angles)
+    native_stats["tet10_corners_slid"] = corners_slid
+    native_stats["tet10_mid_nodes_slid"] = mids_slid
+    quality = quality_report(points, tets, None if removals or corners_slid else angles)
     nodes = np.vstack([points, mid_nodes])
     faces = native_mesh.triangles
     face_mids = np.array([[edge_index[edge_key(int(f[i]), int(f[j]))] for i, j in _TRIANGLE_EDGES]
@@ -149,10 +150,11 @@ def _inverts_when_curved(curved_of_edge):
 
 def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     """Mid-nodes for the tets such that no tet10 inverts: CAD mid-nodes curved, free ones
-    untangled, where that is not enough corners slid along the CAD (tet10_sliding.py) and the
-    interior edges under the inverted elements removed. Returns (points, tets, solids, the tet10
-    in native order with mid-nodes numbered after the points, mid-nodes, {edge: mid-node index},
-    edges removed, corners slid); raises MeshingError for elements that stay inverted."""
+    untangled, where that is not enough the interior edges under the inverted elements removed,
+    then corners and at last CAD mid-nodes slid along the CAD (tet10_sliding.py), each slide
+    followed by removal again. Returns (points, tets, solids, the tet10 in native order with
+    mid-nodes numbered after the points, mid-nodes, {edge: mid-node index}, edges removed,
+    corners slid, mid-nodes slid); raises MeshingError for elements that stay inverted."""
     curved_of_edge = dict(curved_of_edge)
 
     def mid_of_edge(a, b):
@@ -161,7 +163,9 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     def is_fixed_edge(a, b):
         return edge_key(a, b) in curved_of_edge
 
-    removals, removal_rounds, slid = 0, 0, None
+    slides = {"corners": slide_corners, "mid-nodes": slide_mid_nodes}
+    slid = {}
+    removals, removal_rounds = 0, 0
     while True:
         edges, edge_of_tet = tet_edges(tets)
         edge_index = {edge: i for i, edge in enumerate(map(tuple, edges.tolist()))}
@@ -183,16 +187,19 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
             removals += removed
         if removed:
             continue
-        if slid is not None:
+        stage = next((name for name in slides if name not in slid), None)
+        if stage is None:
             break
-        # Connectivity changes are spent: slide corners once, then give removal its rounds again.
-        points, slid_mids, slid = slide_corners(points, tets, edges, edge_of_tet, mid_nodes, on_cad, inverted,
-                                                supports)
-        for i in np.flatnonzero(on_cad & np.isin(edges, slid).any(axis=1)):  # projected by the slide
+        # Connectivity changes are spent: slide (corners, then CAD mid-nodes) once each, then
+        # give removal its rounds again.
+        points, slid_mids, slid[stage] = slides[stage](points, tets, edges, edge_of_tet, mid_nodes, on_cad,
+                                                       inverted, supports)
+        for i in np.flatnonzero(on_cad & np.any(slid_mids != mid_nodes, axis=1)):  # placed by the slide
             curved_of_edge[tuple(edges[i].tolist())] = slid_mids[i]
         removal_rounds = 0
     _report_inverted(inverted, tet10, native_mesh)
-    return points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid or [])
+    return (points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid.get("corners", [])),
+            len(slid.get("mid-nodes", [])))
 
 
 _UNTANGLE_ROUNDS = 20
