@@ -25,7 +25,7 @@ LIBRARY = f"{conftest.FREECAD_SHARE}/Mod/Idf/Idflibs"
 # One run of one mesher: argv = [path, h]; prints "OK <tets> <seconds>" or "FAILED <reason>".
 RUNS = {
     "ours": """
-import sys, time
+import json, sys, time
 sys.path.insert(0, {tests!r})
 import conftest, FreeCAD, Part, freecad_mesher
 doc = FreeCAD.newDocument("Part")
@@ -36,7 +36,10 @@ start = time.perf_counter()
 try:
     mesh = freecad_mesher.make_mesh(doc, part, max_size=float(sys.argv[2]))
     quality = freecad_mesher.quality_of(mesh)
-    print(f"OK {{mesh.FemMesh.VolumeCount}} {{time.perf_counter() - start:.1f}} min dihedral {{quality.min_dihedral:.2f}}")
+    native = json.loads(mesh.MeshStatistics)["native"]
+    retries = (f" after {{native['inverted_element_retries']}} retries (inverted per run "
+               f"{{native['inverted_elements_per_run']}})" if "inverted_element_retries" in native else "")
+    print(f"OK {{mesh.FemMesh.VolumeCount}} {{time.perf_counter() - start:.1f}} min dihedral {{quality.min_dihedral:.2f}}{{retries}}")
 except Exception as error:
     print(f"FAILED {{type(error).__name__}}: {{error}}"[:400])
 """,

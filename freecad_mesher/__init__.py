@@ -8,6 +8,7 @@
 from .core.errors import (  # noqa: F401  (the public error types)
     InvalidGeometryError,
     InvalidParameterError,
+    InvertedElementsError,
     MesherCrashedError,
     MesherExecutableError,
     MeshingCancelledError,

@@ -39,3 +39,33 @@ def test_the_tet10_of_a_package_with_leads_bent_on_small_radii_are_valid():
     assert mesh.volumes.shape[1] == 10 and len(mesh.volumes) > 10000
     nodes = mesh.nodes[mesh.volumes[:, TO_NATIVE_TET10]]
     assert tet10_jacobians(nodes).min() > 0  # mesh_shape checks it too; asserted here on its own
+
+
+def _resistor_0805():
+    shape = Part.read(f"{IDFLIBS}/0805_SMD.stp")
+    return shape, shape.BoundBox.DiagonalLength / 15
+
+
+def test_a_resistor_whose_marking_inverts_tet10_meshes_again_refined_around_them():
+    """0805_SMD: at its marking, embossed 2 um high, 6 tet10 elements stay inverted after edge
+    removal and sliding; the part is meshed again with half their longest edge there, graded up
+    to max_size (core/local_refinement.py), and then every element is valid."""
+    shape, max_size = _resistor_0805()
+    mesh = mesh_shape(shape, MeshParameters(max_size=max_size))
+    stats = mesh.native_stats
+    assert stats["inverted_element_retries"] >= 1
+    assert stats["inverted_elements_per_run"][0] > 0 and stats["inverted_elements_per_run"][-1] == 0
+    assert max(stats["refinement_spot_sizes"]) < max_size / 10
+    nodes = mesh.nodes[mesh.volumes[:, TO_NATIVE_TET10]]
+    assert tet10_jacobians(nodes).min() > 0
+
+
+def test_without_retries_the_inverted_elements_are_an_error_that_leaves_the_document_as_it_was(doc):
+    shape, max_size = _resistor_0805()
+    part = add_part(doc, shape, "R0805")
+    with pytest.raises(freecad_mesher.InvertedElementsError) as caught:
+        freecad_mesher.make_mesh(doc, part, max_size=max_size, inverted_element_retries=0)
+    assert "second-order elements have a non-positive Jacobian" in str(caught.value)
+    assert "local refinement" not in str(caught.value)
+    assert caught.value.corners.shape[1:] == (4, 3) and len(caught.value.corners) > 0
+    assert [obj.Name for obj in doc.Objects] == [part.Name]

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(
-  freecad-python3 calculix-ccx python3-numpy              # FreeCAD 0.20.2, CalculiX 2.20
+  freecad-python3 calculix-ccx python3-numpy python3-scipy  # FreeCAD 0.20.2, CalculiX 2.20
   cmake make g++ libcgal-dev libgmp-dev libmpfr-dev        # the native mesher: CGAL 5.5
   libboost-dev libeigen3-dev libopenmesh-dev               # OpenMesh 9.0
 )

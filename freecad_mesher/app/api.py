@@ -128,6 +128,7 @@ def parameters_of(mesh_obj):
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
         size_from_curvature=mesh_obj.SizeFromCurvature,
+        inverted_element_retries=mesh_obj.InvertedElementRetries,
         local_sizes=local_sizes_of(mesh_obj),
         size_field=interleaved_size_field(mesh_obj.Algorithm, mesh_obj.SizeFieldFile),
     )
@@ -176,6 +177,7 @@ def _store_parameters(obj, parameters):
     obj.RadiusEdgeRatio = parameters.radius_edge_ratio
     obj.Seed = parameters.seed
     obj.SizeFromCurvature = parameters.size_from_curvature
+    obj.InvertedElementRetries = parameters.inverted_element_retries
     obj.ElementOrder = parameters.element_order
 
 

@@ -10,8 +10,9 @@ import time
 
 import numpy as np
 
-from ..core.errors import (InvalidParameterError, MesherCrashedError, MeshingCancelledError,
-                           MeshingError)
+from ..core.errors import (InvalidParameterError, InvertedElementsError, MesherCrashedError,
+                           MeshingCancelledError, MeshingError)
+from ..core.local_refinement import RefinementSpots
 from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
 from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
@@ -54,14 +55,16 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
             f"which keeps the interfaces conforming")
     local_sizes = (meshed_local_sizes(inventory, parameters.local_sizes)
                    + curvature_local_sizes(inventory.faces, parameters)) if field is None else []
-    parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
-                              _finer_solids(inventory, local_sizes), _box_of(inventory))
+    _check_size(parameters, inventory, local_sizes)
     if field is None:
-        def native_call(folder, sizes):
-            return isotropic_call(folder, sizes, parameters, executable)
+        def native_call(folder, sizes, attempt_parameters):
+            return isotropic_call(folder, sizes, attempt_parameters, executable)
     else:
-        def native_call(folder, sizes):
-            return anisotropic_call(folder, field, inventory, parameters)
+        # The metric sets the sizes, so a size field cannot refine around inverted elements.
+        parameters = dataclasses.replace(parameters, inverted_element_retries=0)
+
+        def native_call(folder, sizes, attempt_parameters):
+            return anisotropic_call(folder, field, inventory, attempt_parameters)
     report("tessellation", 0, 1, "tessellating faces and edges")
     surface = tessellate(inventory, parameters.max_size)
     if work_dir is not None:
@@ -69,6 +72,11 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
         return _mesh_in(work_dir, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
     with tempfile.TemporaryDirectory(prefix="freecad_mesher_") as folder:
         return _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
+
+
+def _check_size(parameters, inventory, local_sizes):
+    parameters.check_size_for(sum(solid.Volume for solid in inventory.solids),
+                              _finer_solids(inventory, local_sizes), _box_of(inventory))
 
 
 def meshed_local_sizes(inventory, local_sizes):
@@ -100,8 +108,13 @@ def _with_sampled_size_field(parameters, inventory):
             f"coordinates in mm, in the part's placement?")
     if sampled is parameters.size_field:
         return parameters
+    return _with_size_field(parameters, sampled)
+
+
+def _with_size_field(parameters, field):
+    """`parameters` with `field` for size field; a min_size left to its default follows it."""
     default_min_size = parameters.min_size == parameters.finest_size / 50.0
-    return dataclasses.replace(parameters, size_field=sampled,
+    return dataclasses.replace(parameters, size_field=field,
                                min_size=None if default_min_size else parameters.min_size)
 
 
@@ -137,18 +150,45 @@ def isotropic_call(folder, local_sizes, parameters, executable):
 
 
 def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel):
-    native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes, parameters,
-                                      report, should_cancel)
-    _stop_if_cancelled(should_cancel)
-    report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
-    stats["tessellation_deflection"] = surface.deflection
-    stats["psc_triangles"] = len(surface.triangles)
-    try:
-        volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
-        per_solid = check_volume_mesh(volume_mesh, inventory)
-    except MeshingError as error:
-        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, parameters.min_size)
-        raise type(error)(f"{error}{hint}") from None
+    """Mesh, snap, curve and check; where elements turn inside out on the CAD, mesh the part again
+    refined around them, up to parameters.inverted_element_retries times. The time limit counts
+    from the first run."""
+    started = time.monotonic()
+    spots = RefinementSpots()
+    attempt_parameters = parameters
+    inverted_per_run = []
+    while True:
+        native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes,
+                                          attempt_parameters, report, should_cancel, started)
+        _stop_if_cancelled(should_cancel)
+        report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
+        stats["tessellation_deflection"] = surface.deflection
+        stats["psc_triangles"] = len(surface.triangles)
+        try:
+            volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
+            per_solid = check_volume_mesh(volume_mesh, inventory)
+            break
+        except InvertedElementsError as error:
+            inverted_per_run.append(len(error.corners))
+            refined = (_refined_around(error.corners, spots, parameters, inventory, local_sizes)
+                       if spots.rounds < parameters.inverted_element_retries else None)
+            if refined is None:
+                failure = error
+            else:
+                attempt_parameters, spots = refined
+                report("refinement", spots.rounds, parameters.inverted_element_retries,
+                       f"{len(error.corners)} elements turned inside out on the CAD: meshing again "
+                       f"refined around them ({spots.rounds} of {parameters.inverted_element_retries})")
+                continue
+        except MeshingError as error:
+            failure = error
+        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, attempt_parameters.min_size)
+        after = f" (after {spots.describe()})" if spots.rounds else ""
+        raise failure.reworded(f"{failure}{after}{hint}") from None
+    if spots.rounds:
+        stats["inverted_element_retries"] = spots.rounds
+        stats["inverted_elements_per_run"] = inverted_per_run + [0]
+        stats["refinement_spot_sizes"] = [round(float(size), 6) for size in spots.sizes]
     stats["mesh_volume"] = sum(per_solid.values())
     stats["cad_volume"] = sum(solid.Volume for solid in inventory.solids)
     if len(inventory.solids) > 1:
@@ -161,14 +201,14 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
     return volume_mesh
 
 
-def _native_runs(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel):
+def _native_runs(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel,
+                 started):
     """(native output mesh, its STATS): one run for a part whose solids all hang together, else
     one run per solid group (solid_groups.py) in a subfolder each, merged."""
     groups = inventory.solid_groups
     if len(groups) == 1:
         return _native_run(folder, surface, native_call, local_sizes, parameters, report, should_cancel,
-                           time.monotonic())
-    started = time.monotonic()
+                           started)
     meshes, runs_stats = [], []
     for number, solids in enumerate(groups, start=1):
         label = group_label(inventory, solids)
@@ -184,8 +224,8 @@ def _native_runs(folder, inventory, surface, native_call, local_sizes, parameter
         except MeshingCancelledError:
             raise
         except MeshingError as error:
-            raise type(error)(f"meshing {label}, which touches no other solid: "
-                              f"{with_part_solid_names(str(error), solids)}") from None
+            raise error.reworded(f"meshing {label}, which touches no other solid: "
+                                 f"{with_part_solid_names(str(error), solids)}") from None
         meshes.append(mesh)
         runs_stats.append(stats)
     return merged_native_meshes(meshes, groups), merged_native_stats(runs_stats)
@@ -197,7 +237,7 @@ def _native_run(folder, surface, native_call, local_sizes, parameters, report, s
     try:
         os.makedirs(folder, exist_ok=True)
         write_mesh(input_path, surface.to_medit())
-        call = native_call(folder, local_sizes)
+        call = native_call(folder, local_sizes, parameters)
     except OSError as error:
         raise MeshingError(
             f"cannot write the mesher input in {folder}: {error}; free disk space there or "
@@ -216,6 +256,22 @@ def _native_run(folder, surface, native_call, local_sizes, parameters, report, s
     if len(native_mesh.tetrahedra) == 0:
         raise MesherCrashedError("the mesher returned no tetrahedra")
     return native_mesh, stats
+
+
+def _refined_around(corners, spots, parameters, inventory, local_sizes):
+    """(parameters, spots) of the next run, refined around the elements at `corners` as well as
+    at `spots`; None when that would ask for more tets than max_tets."""
+    spots = spots.with_elements(corners)
+    try:
+        field = spots.size_field(parameters.max_size, _box_of(inventory), parameters.sampled_size_field)
+    except ImportError:  # scipy (Debian's python3-scipy; FreeCAD's own bundles carry it)
+        return None
+    refined = _with_size_field(parameters, field)
+    try:
+        _check_size(refined, inventory, local_sizes)
+    except InvalidParameterError:
+        return None
+    return refined, spots
 
 
 def _stop_if_cancelled(should_cancel):

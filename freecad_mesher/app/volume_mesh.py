@@ -7,7 +7,7 @@ import numpy as np
 
 from ..core.boundary_caps import cap_count, caps_removed, flat_caps_removed, poor_caps_removed
 from ..core.edge_removal import remove_inverting_edges
-from ..core.errors import MeshingError
+from ..core.errors import InvertedElementsError
 from ..core.quality import dihedral_angles, quality_report, signed_volumes
 from ..core.second_order import TET10_EDGES, tet10_jacobians, tet_edges
 from .cad_supports import CadSupports, edge_key
@@ -62,11 +62,10 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     tets = native_mesh.tetrahedra
     volumes = signed_volumes(points, tets)
     if np.any(volumes <= 0.0):
-        raise MeshingError(
+        raise InvertedElementsError(
             f"{int((volumes <= 0).sum())} tetrahedra turned inside out when their boundary nodes "
             f"were snapped onto {_faces_touching(native_mesh, tets[volumes <= 0])}; "
-            f"choose a smaller max_size there"
-        )
+            f"choose a smaller max_size there", points[tets[volumes <= 0]])
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
     points, repaired, angles = repaired_interior(points, tets, interior, smallest_native_angle)
     native_stats["snap_repair_vertices"] = repaired
@@ -154,7 +153,7 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     then corners and at last CAD mid-nodes slid along the CAD (tet10_sliding.py), each slide
     followed by removal again. Returns (points, tets, solids, the tet10 in native order with
     mid-nodes numbered after the points, mid-nodes, {edge: mid-node index}, edges removed,
-    corners slid, mid-nodes slid); raises MeshingError for elements that stay inverted."""
+    corners slid, mid-nodes slid); raises InvertedElementsError for elements that stay inverted."""
     curved_of_edge = dict(curved_of_edge)
 
     def mid_of_edge(a, b):
@@ -197,7 +196,7 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
         for i in np.flatnonzero(on_cad & np.any(slid_mids != mid_nodes, axis=1)):  # placed by the slide
             curved_of_edge[tuple(edges[i].tolist())] = slid_mids[i]
         removal_rounds = 0
-    _report_inverted(inverted, tet10, native_mesh)
+    _report_inverted(inverted, tet10, points, native_mesh)
     return (points, tets, solids, tet10, mid_nodes, edge_index, removals, len(slid.get("corners", [])),
             len(slid.get("mid-nodes", [])))
 
@@ -262,13 +261,13 @@ def _untangle_interior_mid_nodes(points, tet10, curved, on_cad, edge_of_tet):
     return mids, inverted
 
 
-def _report_inverted(inverted, tet10, native_mesh):
+def _report_inverted(inverted, tet10, points, native_mesh):
     if len(inverted):
-        raise MeshingError(
+        raise InvertedElementsError(
             f"{len(inverted)} second-order elements have a non-positive Jacobian after their "
             f"mid-nodes were curved onto {_faces_touching(native_mesh, tet10[inverted, :4])}; "
-            f"choose a smaller max_size near those faces, or element_order='1st'"
-        )
+            f"choose a smaller max_size near those faces, or element_order='1st'",
+            points[tet10[inverted, :4]])
 
 
 def _faces_touching(native_mesh, tets):

@@ -8,6 +8,12 @@ parameter, install the executable) and the GUI can word its message.
 class MeshingError(RuntimeError):
     """Meshing failed; the message says what is wrong and what to do. The document is unchanged."""
 
+    def reworded(self, message):
+        """The same error (type and attributes) with `message`: a stage adds what it knows."""
+        error = type(self)(message)
+        error.__dict__.update(self.__dict__)
+        return error
+
 
 class InvalidParameterError(MeshingError, ValueError):
     """A meshing parameter is out of range (the message names the parameter and its value)."""
@@ -31,3 +37,13 @@ class MeshingCancelledError(MeshingError):
 
 class MeshingLimitError(MeshingError):
     """A time, memory or size limit was reached before the mesh was finished."""
+
+
+class InvertedElementsError(MeshingError):
+    """Elements turned inside out when their nodes were snapped or curved onto the CAD. `corners`
+    holds their corner coordinates ((n, 4, 3), mm): the pipeline refines around them and meshes
+    again (core/local_refinement.py) before it lets this error through."""
+
+    def __init__(self, message, corners=()):
+        super().__init__(message)
+        self.corners = corners
