@@ -37,8 +37,8 @@ try:
     mesh = freecad_mesher.make_mesh(doc, part, max_size=float(sys.argv[2]))
     quality = freecad_mesher.quality_of(mesh)
     native = json.loads(mesh.MeshStatistics)["native"]
-    retries = (f" after {{native['inverted_element_retries']}} retries (inverted per run "
-               f"{{native['inverted_elements_per_run']}})" if "inverted_element_retries" in native else "")
+    retries = (f" after {{native['local_refinement_retries']}} retries ({{native['defects_per_run']}})"
+               if "local_refinement_retries" in native else "")
     print(f"OK {{mesh.FemMesh.VolumeCount}} {{time.perf_counter() - start:.1f}} min dihedral {{quality.min_dihedral:.2f}}{{retries}}")
 except Exception as error:
     print(f"FAILED {{type(error).__name__}}: {{error}}"[:400])

@@ -14,6 +14,7 @@ from .core.errors import (  # noqa: F401  (the public error types)
     MeshingCancelledError,
     MeshingError,
     MeshingLimitError,
+    NodesOffFaceError,
 )
 
 from .core.size_field import write_size_field  # noqa: F401  (samples a size function into a file)

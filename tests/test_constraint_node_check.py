@@ -3,6 +3,7 @@ getNodesByFace, which constraints use, finds every node of every face; a node of
 an error naming the face. make_mesh runs it on every mesh."""
 import re
 
+import numpy as np
 import pytest
 
 import FreeCAD
@@ -12,7 +13,7 @@ from conftest import add_part
 from freecad_mesher import make_mesh
 from freecad_mesher.app.pipeline import mesh_shape
 from freecad_mesher.app.self_check import check_constraint_nodes, small_feature_hint
-from freecad_mesher.core.errors import MeshingError
+from freecad_mesher.core.errors import MeshingError, NodesOffFaceError
 from freecad_mesher.core.parameters import MeshParameters
 
 
@@ -57,6 +58,15 @@ def test_nodes_off_their_face_closer_than_min_size_are_said_to_be_so(box_mesh):
                        r"surface mesh joined Face1 to a feature 0.01 mm from it, under min_size = 0.04 mm, the "
                        r"smallest size the mesher resolves$"):
         check_with_nodes_moved_off_face1(box_mesh, [0.02, 0.01], min_size=0.04)
+
+
+def test_the_error_holds_each_node_off_its_face_and_its_distance_for_a_refined_run(box_mesh):
+    """The pipeline meshes again with the distance as the size at each node (core/local_refinement.py)."""
+    with pytest.raises(NodesOffFaceError) as error:
+        check_with_nodes_moved_off_face1(box_mesh, [0.02, 0.01])
+    assert sorted(error.value.sizes) == pytest.approx([0.01, 0.02])
+    assert sorted(error.value.spots[:, 0]) == pytest.approx([0.01, 0.02])  # the nodes moved to x = offset
+    assert np.all((error.value.spots[:, 1:] > 0.5) & (error.value.spots[:, 1:] < 9.5))
 
 
 def test_progress_names_each_face(box_mesh):

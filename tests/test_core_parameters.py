@@ -25,8 +25,8 @@ def test_defaults_follow_max_size():
     ("facet_radius_edge", math.nan, "facet_radius_edge must be finite"),
     ("min_size", 20.0, "min_size .* must not exceed max_size"),
     ("seed", -3, "seed must be a non-negative integer"),
-    ("inverted_element_retries", -1, "inverted_element_retries must be a non-negative integer, got -1"),
-    ("inverted_element_retries", 1.0, "inverted_element_retries must be a non-negative integer, got 1.0"),
+    ("local_refinement_retries", -1, "local_refinement_retries must be a non-negative integer, got -1"),
+    ("local_refinement_retries", 1.0, "local_refinement_retries must be a non-negative integer, got 1.0"),
     ("element_order", "3rd", "element_order must be one of"),
 ])
 def test_out_of_range_criteria_are_named(name, value, message):

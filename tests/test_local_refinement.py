@@ -3,16 +3,18 @@ CAD (core/local_refinement.py)."""
 import numpy as np
 import pytest
 
-from freecad_mesher.core.local_refinement import GRADATION, SHRINK, RefinementSpots, interpolated
+from freecad_mesher.core.local_refinement import (FINEST_FRACTION_OF_MIN_SIZE, GRADATION, SHRINK, RefinementSpots,
+                                                  interpolated, spots_at_elements)
 from freecad_mesher.core.size_field import BackgroundSizes
 
+MIN_SIZE = 0.08
 BOX = (np.zeros(3), np.array([10.0, 10.0, 10.0]))
 # A tet with its longest edge 1 mm long, centred at (5.25, 5.25, 5.25).
 TET = np.array([[5.0, 5.0, 5.0], [6.0, 5.0, 5.0], [5.0, 6.0, 5.0], [5.0, 5.0, 6.0]]) * 0.5 + 2.5
 
 
 def test_a_spot_asks_for_half_the_longest_edge_of_its_element_and_grows_away_from_it():
-    spots = RefinementSpots().with_elements([TET])
+    spots = RefinementSpots().with_spots(*spots_at_elements([TET]), MIN_SIZE)
     longest = np.sqrt(2) * 0.5
     assert spots.rounds == 1 and spots.sizes == pytest.approx([SHRINK * longest])
     center = TET.mean(axis=0)
@@ -21,7 +23,7 @@ def test_a_spot_asks_for_half_the_longest_edge_of_its_element_and_grows_away_fro
 
 
 def test_the_field_samples_the_graded_size_up_to_max_size_over_the_whole_box():
-    spots = RefinementSpots().with_elements([TET]).with_elements([TET + 3.0])
+    spots = RefinementSpots().with_spots(*spots_at_elements([TET]), MIN_SIZE).with_spots(*spots_at_elements([TET + 3.0]), MIN_SIZE)
     field = spots.size_field(4.0, BOX)
     assert spots.rounds == 2 and len(spots.sizes) == 2
     assert field.sizes.max() == pytest.approx(4.0) and field.smallest == pytest.approx(spots.sizes.min())
@@ -33,7 +35,7 @@ def test_the_field_samples_the_graded_size_up_to_max_size_over_the_whole_box():
 def test_a_users_size_field_stays_in_force_where_it_is_finer():
     grid = np.array([[x, y, z] for x in (0, 10) for y in (0, 10) for z in (0, 10)], dtype=float)
     user = BackgroundSizes(grid, np.zeros((0, 4)), np.where(grid[:, 0] == 0, 0.1, 3.0))
-    spots = RefinementSpots().with_elements([TET])
+    spots = RefinementSpots().with_spots(*spots_at_elements([TET]), MIN_SIZE)
     field = spots.size_field(4.0, BOX, base=user)
     # The user's vertices keep their sizes unless a spot is finer there.
     assert field.sizes[:len(grid)] == pytest.approx(np.minimum(user.sizes, spots.sizes_at(grid)))
@@ -42,3 +44,14 @@ def test_a_users_size_field_stays_in_force_where_it_is_finer():
         np.minimum(np.minimum(spots.sizes_at(ours), 4.0), interpolated(user, ours)))
     # Linear across the cube in x (0.1 at x = 0, 3 at x = 10), the nearest vertex's size outside.
     assert interpolated(user, np.array([[5.0, 5.0, 5.0], [-50.0, 0, 0]])) == pytest.approx([1.55, 0.1])
+
+
+def test_a_defect_far_under_min_size_is_no_spot():
+    """A node off its face by no measurable distance, or by a feature a thousandth of min_size
+    (a step 0.0001 mm high at min_size 0.04 mm), is not chased."""
+    finest = FINEST_FRACTION_OF_MIN_SIZE * MIN_SIZE
+    spots = RefinementSpots().with_spots([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]],
+                                         [finest, 0.0, 0.99 * finest], MIN_SIZE)
+    assert spots.rounds == 1 and spots.sizes.tolist() == [finest]
+    assert spots.centers.tolist() == [[1.0, 2.0, 3.0]]
+    assert RefinementSpots().with_spots([[4.0, 5.0, 6.0]], [1e-4], MIN_SIZE) is None

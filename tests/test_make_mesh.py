@@ -117,9 +117,9 @@ def test_first_order_mesh_and_analysis_replacement(doc):
     assert second.MinSize.Value == 0.0 and second.FacetDistance.Value == 0.0  # auto: follow MaxSize
     second.MaxSize = 3.5
     assert freecad_mesher.parameters_of(second).min_size == pytest.approx(3.5 / 50)
-    assert second.InvertedElementRetries == 2  # the default, kept for remesh
-    second.InvertedElementRetries = 0
-    assert freecad_mesher.parameters_of(second).inverted_element_retries == 0
+    assert second.LocalRefinementRetries == 2  # the default, kept for remesh
+    second.LocalRefinementRetries = 0
+    assert freecad_mesher.parameters_of(second).local_refinement_retries == 0
 
 
 def test_half_cylinder_whose_flat_face_crosses_the_circle_centres(doc):

@@ -2,6 +2,7 @@
 at the size bench/step_library.py uses (bounding-box diagonal / 15)."""
 import json
 
+import numpy as np
 import pytest
 
 import Part
@@ -46,26 +47,29 @@ def _resistor_0805():
     return shape, shape.BoundBox.DiagonalLength / 15
 
 
-def test_a_resistor_whose_marking_inverts_tet10_meshes_again_refined_around_them():
+def test_a_resistor_whose_marking_inverts_tet10_meshes_again_refined_there(doc):
     """0805_SMD: at its marking, embossed 2 um high, 6 tet10 elements stay inverted after edge
     removal and sliding; the part is meshed again with half their longest edge there, graded up
-    to max_size (core/local_refinement.py), and then every element is valid."""
+    to max_size (core/local_refinement.py), and then every element is valid and FreeCAD finds
+    every node of every face."""
     shape, max_size = _resistor_0805()
-    mesh = mesh_shape(shape, MeshParameters(max_size=max_size))
-    stats = mesh.native_stats
-    assert stats["inverted_element_retries"] >= 1
-    assert stats["inverted_elements_per_run"][0] > 0 and stats["inverted_elements_per_run"][-1] == 0
+    mesh = freecad_mesher.make_mesh(doc, add_part(doc, shape, "R0805"), max_size=max_size)
+    stats = json.loads(mesh.MeshStatistics)["native"]
+    assert stats["local_refinement_retries"] >= 1
+    assert stats["defects_per_run"][0].endswith("elements turned inside out on the CAD")
     assert max(stats["refinement_spot_sizes"]) < max_size / 10
-    nodes = mesh.nodes[mesh.volumes[:, TO_NATIVE_TET10]]
-    assert tet10_jacobians(nodes).min() > 0
+    femmesh = mesh.FemMesh
+    nodes = np.array([list(femmesh.getNodeById(n)) for n in range(1, femmesh.NodeCount + 1)])
+    elements = np.array([femmesh.getElementNodes(v) for v in femmesh.Volumes]) - 1
+    assert tet10_jacobians(nodes[elements[:, TO_NATIVE_TET10]]).min() > 0
 
 
 def test_without_retries_the_inverted_elements_are_an_error_that_leaves_the_document_as_it_was(doc):
     shape, max_size = _resistor_0805()
     part = add_part(doc, shape, "R0805")
     with pytest.raises(freecad_mesher.InvertedElementsError) as caught:
-        freecad_mesher.make_mesh(doc, part, max_size=max_size, inverted_element_retries=0)
+        freecad_mesher.make_mesh(doc, part, max_size=max_size, local_refinement_retries=0)
     assert "second-order elements have a non-positive Jacobian" in str(caught.value)
     assert "local refinement" not in str(caught.value)
-    assert caught.value.corners.shape[1:] == (4, 3) and len(caught.value.corners) > 0
+    assert caught.value.spots.shape[1:] == (3,) and len(caught.value.spots) == len(caught.value.sizes) > 0
     assert [obj.Name for obj in doc.Objects] == [part.Name]

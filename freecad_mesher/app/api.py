@@ -15,7 +15,6 @@ from .mesh_object import (create_mesh_object, interleaved_size_field, is_interle
 from .mesh_regions import add_edge_and_vertex_groups, group_plan, local_sizes_of, named_groups_of
 from . import preferences
 from .pipeline import mesh_shape
-from .self_check import check_constraint_nodes, small_feature_hint
 
 
 def make_mesh(doc, part_obj, max_size, element_order="2nd", analysis=None, progress=None,
@@ -93,14 +92,8 @@ class MeshRequest:
     def run(self, progress=None, should_cancel=None):
         """The VolumeMesh, its face nodes checked against FreeCAD's own search (here, in the
         worker thread of a GUI run: seconds on a part of a few thousand boundary nodes)."""
-        volume_mesh = mesh_shape(self.shape, self.parameters, progress=progress,
-                                 should_cancel=should_cancel, executable=self.executable, metric=self.metric)
-        try:
-            check_constraint_nodes(volume_mesh, progress, self.parameters.min_size)
-        except MeshingError as error:
-            hint = small_feature_hint(volume_mesh.inventory.source, self.parameters.min_size)
-            raise MeshingError(f"{error}{hint}") from None
-        return volume_mesh
+        return mesh_shape(self.shape, self.parameters, progress=progress, should_cancel=should_cancel,
+                          executable=self.executable, metric=self.metric, check_face_nodes=True)
 
 
 def prepare_mesh(mesh_obj):
@@ -128,7 +121,7 @@ def parameters_of(mesh_obj):
         radius_edge_ratio=mesh_obj.RadiusEdgeRatio,
         seed=mesh_obj.Seed,
         size_from_curvature=mesh_obj.SizeFromCurvature,
-        inverted_element_retries=mesh_obj.InvertedElementRetries,
+        local_refinement_retries=mesh_obj.LocalRefinementRetries,
         local_sizes=local_sizes_of(mesh_obj),
         size_field=interleaved_size_field(mesh_obj.Algorithm, mesh_obj.SizeFieldFile),
     )
@@ -177,7 +170,7 @@ def _store_parameters(obj, parameters):
     obj.RadiusEdgeRatio = parameters.radius_edge_ratio
     obj.Seed = parameters.seed
     obj.SizeFromCurvature = parameters.size_from_curvature
-    obj.InvertedElementRetries = parameters.inverted_element_retries
+    obj.LocalRefinementRetries = parameters.local_refinement_retries
     obj.ElementOrder = parameters.element_order
 
 

@@ -97,9 +97,9 @@ class InterleavedMeshProxy(StatelessProxy):
         add("App::PropertyFloat", "SizeFromCurvature", "Mesher",
             "Elements per 2 pi radians on curved faces: a hole of radius R gets edges of at most "
             "2 pi R / this, not below MaxSize / 10 (Gmsh's MeshSizeFromCurvature; 0 = off)", 12.0)
-        add("App::PropertyInteger", "InvertedElementRetries", "Mesher",
-            "Times the part is meshed again, refined around the elements that turned inside out when "
-            "snapped or curved onto the CAD (0 = report them as an error at once)", 2)
+        add("App::PropertyInteger", "LocalRefinementRetries", "Mesher",
+            "Times the part is meshed again, refined where elements turned inside out on the CAD or "
+            "nodes missed their face (0 = report such a defect as an error at once)", 2)
         add("App::PropertyFile", "SizeFieldFile", "Mesher",
             "Optional MEDIT .sol file of sizes (mm) at the vertices of the .mesh file of the same name "
             "beside it: the interleaved mesher keeps edges below it too (freecad_mesher.write_size_field)", "")

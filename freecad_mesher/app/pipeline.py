@@ -10,8 +10,8 @@ import time
 
 import numpy as np
 
-from ..core.errors import (InvalidParameterError, InvertedElementsError, MesherCrashedError,
-                           MeshingCancelledError, MeshingError)
+from ..core.errors import (InvalidParameterError, LocalDefectError, MesherCrashedError, MeshingCancelledError,
+                           MeshingError)
 from ..core.local_refinement import RefinementSpots
 from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
@@ -19,7 +19,7 @@ from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
 from .anisotropic import anisotropic_call, merge_failure_hint
 from .curvature_sizes import curvature_local_sizes
 from .inventory import take_inventory
-from .self_check import check_volume_mesh, small_feature_hint
+from .self_check import check_constraint_nodes, check_volume_mesh, small_feature_hint
 from .shape_checks import check_shape
 from .solid_groups import (group_label, local_sizes_of_group, merged_native_meshes, merged_native_stats,
                            with_part_solid_names)
@@ -28,8 +28,12 @@ from .volume_mesh import build_volume_mesh
 
 
 def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=None, work_dir=None,
-               metric=None):
+               metric=None, check_face_nodes=False):
     """Mesh `shape` with `parameters` (MeshParameters); returns a VolumeMesh or raises MeshingError.
+
+    check_face_nodes runs FreeCAD's own node search on every face (self_check.check_constraint_nodes,
+    about 1 ms a boundary node; make_mesh does), so that nodes off their face are refined like
+    inverted elements (parameters.local_refinement_retries).
 
     metric None meshes with the interleaved isotropic mesher (fcm-tet); a metric (any form
     core.metric.metric_field_from accepts) with the anisotropic star-set mesher (fcm-aniso), whose
@@ -60,8 +64,8 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
         def native_call(folder, sizes, attempt_parameters):
             return isotropic_call(folder, sizes, attempt_parameters, executable)
     else:
-        # The metric sets the sizes, so a size field cannot refine around inverted elements.
-        parameters = dataclasses.replace(parameters, inverted_element_retries=0)
+        # The metric sets the sizes, so no size field can refine where the mesh failed a check.
+        parameters = dataclasses.replace(parameters, local_refinement_retries=0)
 
         def native_call(folder, sizes, attempt_parameters):
             return anisotropic_call(folder, field, inventory, attempt_parameters)
@@ -69,9 +73,11 @@ def mesh_shape(shape, parameters, progress=None, should_cancel=None, executable=
     surface = tessellate(inventory, parameters.max_size)
     if work_dir is not None:
         os.makedirs(work_dir, exist_ok=True)
-        return _mesh_in(work_dir, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
+        return _mesh_in(work_dir, inventory, surface, native_call, local_sizes, parameters, report, should_cancel,
+                        check_face_nodes)
     with tempfile.TemporaryDirectory(prefix="freecad_mesher_") as folder:
-        return _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel)
+        return _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel,
+                        check_face_nodes)
 
 
 def _check_size(parameters, inventory, local_sizes):
@@ -149,14 +155,16 @@ def isotropic_call(folder, local_sizes, parameters, executable):
     return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
 
 
-def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel):
-    """Mesh, snap, curve and check; where elements turn inside out on the CAD, mesh the part again
-    refined around them, up to parameters.inverted_element_retries times. The time limit counts
-    from the first run."""
+def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel,
+             check_face_nodes):
+    """Mesh, snap, curve and check; where the mesh fails a check at known places (elements inside
+    out on the CAD, nodes off their face), mesh the part again refined there, up to
+    parameters.local_refinement_retries times. The time limit counts from the first run."""
     started = time.monotonic()
     spots = RefinementSpots()
     attempt_parameters = parameters
-    inverted_per_run = []
+    defects_per_run = []
+    retries = parameters.local_refinement_retries
     while True:
         native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes,
                                           attempt_parameters, report, should_cancel, started)
@@ -166,19 +174,21 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
         stats["psc_triangles"] = len(surface.triangles)
         try:
             volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
+            volume_mesh.inventory = inventory
             per_solid = check_volume_mesh(volume_mesh, inventory)
+            if check_face_nodes:
+                check_constraint_nodes(volume_mesh, report, attempt_parameters.min_size)
             break
-        except InvertedElementsError as error:
-            inverted_per_run.append(len(error.corners))
-            refined = (_refined_around(error.corners, spots, parameters, inventory, local_sizes)
-                       if spots.rounds < parameters.inverted_element_retries else None)
+        except LocalDefectError as error:
+            defects_per_run.append(f"{len(error.sizes)} {error.defect}")
+            refined = (_refined_at(error, spots, parameters, inventory, local_sizes)
+                       if spots.rounds < retries else None)
             if refined is None:
                 failure = error
             else:
                 attempt_parameters, spots = refined
-                report("refinement", spots.rounds, parameters.inverted_element_retries,
-                       f"{len(error.corners)} elements turned inside out on the CAD: meshing again "
-                       f"refined around them ({spots.rounds} of {parameters.inverted_element_retries})")
+                report("refinement", spots.rounds, retries,
+                       f"{defects_per_run[-1]}: meshing again refined there ({spots.rounds} of {retries})")
                 continue
         except MeshingError as error:
             failure = error
@@ -186,8 +196,8 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
         after = f" (after {spots.describe()})" if spots.rounds else ""
         raise failure.reworded(f"{failure}{after}{hint}") from None
     if spots.rounds:
-        stats["inverted_element_retries"] = spots.rounds
-        stats["inverted_elements_per_run"] = inverted_per_run + [0]
+        stats["local_refinement_retries"] = spots.rounds
+        stats["defects_per_run"] = defects_per_run
         stats["refinement_spot_sizes"] = [round(float(size), 6) for size in spots.sizes]
     stats["mesh_volume"] = sum(per_solid.values())
     stats["cad_volume"] = sum(solid.Volume for solid in inventory.solids)
@@ -196,7 +206,6 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
         stats["cad_volume_per_solid"] = {n: s.Volume for n, s in enumerate(inventory.solids, start=1)}
         stats["interface_faces"] = [f"Face{k}" for k in sorted(
             {k for n in inventory.interface_faces for k in inventory.source_names("Face", n)})]
-    volume_mesh.inventory = inventory
     _stop_if_cancelled(should_cancel)
     return volume_mesh
 
@@ -258,10 +267,12 @@ def _native_run(folder, surface, native_call, local_sizes, parameters, report, s
     return native_mesh, stats
 
 
-def _refined_around(corners, spots, parameters, inventory, local_sizes):
-    """(parameters, spots) of the next run, refined around the elements at `corners` as well as
-    at `spots`; None when that would ask for more tets than max_tets."""
-    spots = spots.with_elements(corners)
+def _refined_at(defect, spots, parameters, inventory, local_sizes):
+    """(parameters, spots) of the next run, refined at the `defect`'s spots as well as at `spots`;
+    None when they are all far under min_size or that would ask for more tets than max_tets."""
+    spots = spots.with_spots(defect.spots, defect.sizes, parameters.min_size)
+    if spots is None:
+        return None
     try:
         field = spots.size_field(parameters.max_size, _box_of(inventory), parameters.sampled_size_field)
     except ImportError:  # scipy (Debian's python3-scipy; FreeCAD's own bundles carry it)

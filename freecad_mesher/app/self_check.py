@@ -4,7 +4,7 @@ import Fem
 import numpy as np
 import Part
 
-from ..core.errors import MeshingError
+from ..core.errors import MeshingError, NodesOffFaceError
 from ..core.quality import signed_volumes
 from ..core.second_order import tet10_volumes
 from .volume_mesh import TO_NATIVE_TET10
@@ -13,8 +13,9 @@ from .volume_mesh import TO_NATIVE_TET10
 _VOLUME_TOLERANCE = {"1st": 0.05, "2nd": 0.005}
 # Nodes per getNodesByFace call in check_constraint_nodes: about 0.3 s of Python's lock each.
 _NODES_PER_SEARCH = 300
-# Nodes missed on a face whose distance to it the error reports (a distance query each).
-_OFFSETS_MEASURED = 50
+# Nodes missed on a face whose distance to it is measured (a distance query each, about 1 ms):
+# the error reports their span, and a new run refines at each (core/local_refinement.py).
+_OFFSETS_MEASURED = 500
 
 
 def check_volume_mesh(volume_mesh, inventory):
@@ -57,14 +58,17 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
     node: 6.8 s for the 13 faces of the bracket at 4 mm) and a GUI run's worker thread lets the
     panel update in between.
 
-    The error says how far off the nodes are. Nodes off their face by more than its tolerance
-    lie on geometry the surface mesh joined to the face; the error says when that is closer than
-    min_size (the mesher's smallest element). A smaller min_size is no sure cure: where a face
-    meets another at a tangency the gap shrinks to zero (Idflibs' EPL22 inductor at min_size
-    0.005 mm: nodes 8e-5 mm off Face7, where 0.037 left them 0.01 mm off).
+    The error (NodesOffFaceError, with the nodes and their distances as its refinement spots)
+    names the first face missing nodes, says how far off they are, and counts the faces after it
+    that miss nodes too. Nodes off their face by more than its tolerance lie on geometry the
+    surface mesh joined to the face; the error says when that is closer than min_size (the
+    mesher's smallest element). A smaller min_size is no sure cure: where a face meets another at
+    a tangency the gap shrinks to zero (Idflibs' EPL22 inductor at min_size 0.005 mm: nodes 8e-5
+    mm off Face7, where 0.037 left them 0.01 mm off).
     """
     inventory = volume_mesh.inventory
     faces = inventory.source.Faces
+    messages, spots, sizes = [], [], []
     for number, face in enumerate(faces, start=1):
         if progress is not None:
             progress("check", number - 1, len(faces), f"nodes FreeCAD finds on Face{number}")
@@ -81,17 +85,21 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
             found.update(probe.getNodesByFace(face))
         missed = [node for node in expected.tolist() if node + 1 not in found]
         if missed:
-            offsets = [face.distToShape(Part.Vertex(*volume_mesh.nodes[node]))[0]
-                       for node in missed[:_OFFSETS_MEASURED]]
+            measured = missed[:_OFFSETS_MEASURED]
+            offsets = [face.distToShape(Part.Vertex(*volume_mesh.nodes[node]))[0] for node in measured]
+            spots.append(volume_mesh.nodes[measured])
+            sizes += offsets
             nearest = min(offsets)
             cause = (f": the surface mesh joined Face{number} to a feature {nearest:.2g} mm from it, under "
                      f"min_size = {min_size:g} mm, the smallest size the mesher resolves"
                      if min_size is not None and nearest < min_size else "")
-            raise MeshingError(
+            messages.append(
                 f"{len(missed)} of the {len(expected)} mesh nodes on Face{number} are farther from the "
                 f"face than its tolerance ({face.Tolerance:g} mm), {_span(offsets)} off it, so "
-                f"constraints on Face{number} would miss them{cause}"
-            )
+                f"constraints on Face{number} would miss them{cause}")
+    if messages:
+        more = f" (and {len(messages) - 1} more face(s) missing nodes)" if len(messages) > 1 else ""
+        raise NodesOffFaceError(messages[0] + more, np.vstack(spots), np.array(sizes))
 
 
 def _span(offsets):

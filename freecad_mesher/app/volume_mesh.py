@@ -8,6 +8,7 @@ import numpy as np
 from ..core.boundary_caps import cap_count, caps_removed, flat_caps_removed, poor_caps_removed
 from ..core.edge_removal import remove_inverting_edges
 from ..core.errors import InvertedElementsError
+from ..core.local_refinement import spots_at_elements
 from ..core.quality import dihedral_angles, quality_report, signed_volumes
 from ..core.second_order import TET10_EDGES, tet10_jacobians, tet_edges
 from .cad_supports import CadSupports, edge_key
@@ -65,7 +66,7 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
         raise InvertedElementsError(
             f"{int((volumes <= 0).sum())} tetrahedra turned inside out when their boundary nodes "
             f"were snapped onto {_faces_touching(native_mesh, tets[volumes <= 0])}; "
-            f"choose a smaller max_size there", points[tets[volumes <= 0]])
+            f"choose a smaller max_size there", *spots_at_elements(points[tets[volumes <= 0]]))
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
     points, repaired, angles = repaired_interior(points, tets, interior, smallest_native_angle)
     native_stats["snap_repair_vertices"] = repaired
@@ -267,7 +268,7 @@ def _report_inverted(inverted, tet10, points, native_mesh):
             f"{len(inverted)} second-order elements have a non-positive Jacobian after their "
             f"mid-nodes were curved onto {_faces_touching(native_mesh, tet10[inverted, :4])}; "
             f"choose a smaller max_size near those faces, or element_order='1st'",
-            points[tet10[inverted, :4]])
+            *spots_at_elements(points[tet10[inverted, :4]]))
 
 
 def _faces_touching(native_mesh, tets):

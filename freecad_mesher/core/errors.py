@@ -39,11 +39,23 @@ class MeshingLimitError(MeshingError):
     """A time, memory or size limit was reached before the mesh was finished."""
 
 
-class InvertedElementsError(MeshingError):
-    """Elements turned inside out when their nodes were snapped or curved onto the CAD. `corners`
-    holds their corner coordinates ((n, 4, 3), mm): the pipeline refines around them and meshes
-    again (core/local_refinement.py) before it lets this error through."""
+class LocalDefectError(MeshingError):
+    """A defect at known places that a finer mesh there may cure: `spots` ((n, 3), mm) and the size
+    wanted at each (`sizes`, mm). The pipeline meshes the part again refined there
+    (core/local_refinement.py) before it lets the error through."""
 
-    def __init__(self, message, corners=()):
+    def __init__(self, message, spots=(), sizes=()):
         super().__init__(message)
-        self.corners = corners
+        self.spots, self.sizes = spots, sizes
+
+
+class InvertedElementsError(LocalDefectError):
+    """Elements turned inside out when their nodes were snapped or curved onto the CAD (spots at
+    their centroids)."""
+    defect = "elements turned inside out on the CAD"
+
+
+class NodesOffFaceError(LocalDefectError):
+    """Mesh nodes of a face farther from it than its tolerance, which constraints on the face
+    would miss (spots at the nodes)."""
+    defect = "nodes off their face"

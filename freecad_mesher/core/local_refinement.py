@@ -1,11 +1,14 @@
-"""Local refinement where elements turn inside out on the CAD: a graded size field around them.
+"""Local refinement where a mesh fails its checks at known places: a graded size field there.
 
 Snapping boundary nodes onto the CAD, or curving tet10 mid-nodes onto it, can turn an element
 inside out where the mesh is coarse for the geometry it sits on (a marking microns high on a
-resistor's face, a fillet at a zero-angle corner). Removing edges and sliding nodes cure most such
-elements (app/volume_mesh.py); for the rest the pipeline meshes the part again with the size field
-here: at each inverted element a size of half its longest edge, growing by GRADATION mm per mm
-away from it up to max_size, the smaller of it and the user's own size field everywhere.
+resistor's face, a fillet at a zero-angle corner); removing edges and sliding nodes cure most such
+elements (app/volume_mesh.py). And where the surface mesh joins a face to a feature closer to it
+than the local size, nodes of the face lie off it, where constraints on the face would miss them
+(app/self_check.py). For what is left the pipeline meshes the part again with the size field
+here: at each inverted element a size of half its longest edge, at each node off its face the
+distance it is off, growing by GRADATION mm per mm away from them up to max_size, and the
+smaller of it and the user's own size field everywhere.
 """
 import numpy as np
 
@@ -13,6 +16,9 @@ from .size_field import BackgroundSizes
 
 # The new size at an inverted element, as a fraction of its longest edge.
 SHRINK = 0.5
+# A spot asks for at least min_size times this: finer features (a face 0.1 um wide where min_size
+# is 40 um) are for the user to remove (Part > Defeaturing) or to resolve with a smaller min_size.
+FINEST_FRACTION_OF_MIN_SIZE = 0.1
 # Growth of the size per mm away from an inverted element (Gmsh's and our size fields' usual
 # gradation is 0.2-0.3: a size doubles within a few elements).
 GRADATION = 0.3
@@ -23,21 +29,30 @@ _RAYS /= np.linalg.norm(_RAYS, axis=1)[:, None]
 _TET_EDGES = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
 
 
+def spots_at_elements(corners):
+    """(centers, sizes) for the elements whose corner coordinates are `corners` ((n, 4, 3), mm)."""
+    corners = np.asarray(corners, dtype=float).reshape(-1, 4, 3)
+    longest = np.max([np.linalg.norm(corners[:, i] - corners[:, j], axis=1) for i, j in _TET_EDGES], axis=0)
+    return corners.mean(axis=1), SHRINK * longest
+
+
 class RefinementSpots:
-    """The places refined so far: a center and a size per inverted element, kept across rounds so
-    that a spot that fails again gets half of its new, smaller elements."""
+    """The places refined so far, a center and a size each, kept across rounds so that a place
+    that fails again keeps its size while its new, smaller defects get theirs."""
 
     def __init__(self, centers=np.zeros((0, 3)), sizes=np.zeros(0), rounds=0):
         self.centers, self.sizes, self.rounds = centers, sizes, rounds
 
-    def with_elements(self, corners):
-        """These spots and one round more: at the elements whose corner coordinates are `corners`
-        ((n, 4, 3), mm)."""
-        corners = np.asarray(corners, dtype=float).reshape(-1, 4, 3)
-        longest = np.max([np.linalg.norm(corners[:, i] - corners[:, j], axis=1) for i, j in _TET_EDGES],
-                         axis=0)
-        return RefinementSpots(np.vstack([self.centers, corners.mean(axis=1)]),
-                               np.concatenate([self.sizes, SHRINK * longest]), self.rounds + 1)
+    def with_spots(self, centers, sizes, min_size):
+        """These spots and one round more, at `centers` ((n, 3), mm) with `sizes` ((n,), mm), but
+        for sizes under FINEST_FRACTION_OF_MIN_SIZE x min_size; None when no spot is left."""
+        centers = np.asarray(centers, dtype=float).reshape(-1, 3)
+        sizes = np.asarray(sizes, dtype=float).reshape(-1)
+        kept = np.isfinite(sizes) & (sizes >= FINEST_FRACTION_OF_MIN_SIZE * min_size)
+        if not kept.any():
+            return None
+        return RefinementSpots(np.vstack([self.centers, centers[kept]]),
+                               np.concatenate([self.sizes, sizes[kept]]), self.rounds + 1)
 
     def sizes_at(self, points):
         """The graded size at each of `points` ((m, 3)): the smallest over the spots."""
@@ -74,8 +89,8 @@ class RefinementSpots:
         return BackgroundSizes(points, Delaunay(points).simplices, sizes, "local refinement size field")
 
     def describe(self):
-        return (f"{self.rounds} round{'s' if self.rounds != 1 else ''} of local refinement around "
-                f"{len(self.sizes)} inverted element{'s' if len(self.sizes) != 1 else ''} "
+        return (f"{self.rounds} round{'s' if self.rounds != 1 else ''} of local refinement at "
+                f"{len(self.sizes)} place{'s' if len(self.sizes) != 1 else ''} "
                 f"(sizes down to {self.sizes.min():.3g} mm)")
 
 

@@ -41,9 +41,10 @@ class MeshParameters:
     # Elements per 2 pi radians on curved faces (app/curvature_sizes.py), as Gmsh's
     # Mesh.MeshSizeFromCurvature with FreeCAD's default; 0 turns it off.
     size_from_curvature: float = 12
-    # Times the part is meshed again, refined around the elements that turned inside out when
-    # snapped or curved onto the CAD (core/local_refinement.py); 0 reports them at once.
-    inverted_element_retries: int = 2
+    # Times the part is meshed again, refined where the mesh failed a check at known places:
+    # elements inside out once snapped or curved onto the CAD, nodes off their face
+    # (core/local_refinement.py); 0 reports the defect at once.
+    local_refinement_retries: int = 2
 
     def __post_init__(self):
         self.max_size = _positive_length("max_size", self.max_size)
@@ -78,7 +79,7 @@ class MeshParameters:
             if value < 1.0:
                 raise InvalidParameterError(f"{name} must be at least 1.0, got {value:g}")
             setattr(self, name, value)
-        for name, least in (("seed", 0), ("max_tets", 1), ("inverted_element_retries", 0)):
+        for name, least in (("seed", 0), ("max_tets", 1), ("local_refinement_retries", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < least:
                 kind = "a non-negative" if least == 0 else "a positive"
