@@ -192,7 +192,7 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
                 continue
         except MeshingError as error:
             failure = error
-        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, attempt_parameters.min_size)
+        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, parameters.min_size)
         after = f" (after {spots.describe()})" if spots.rounds else ""
         raise failure.reworded(f"{failure}{after}{hint}") from None
     if spots.rounds:
