@@ -55,3 +55,29 @@ def test_a_defect_far_under_min_size_is_no_spot():
     assert spots.rounds == 1 and spots.sizes.tolist() == [finest]
     assert spots.centers.tolist() == [[1.0, 2.0, 3.0]]
     assert RefinementSpots().with_spots([[4.0, 5.0, 6.0]], [1e-4], MIN_SIZE) is None
+
+
+def _refusal(defect, **parameters):
+    """Why the pipeline would not mesh a 10 mm cube again refined at `defect`'s spots."""
+    import Part
+    from freecad_mesher.app.inventory import take_inventory
+    from freecad_mesher.app.pipeline import _NotRefined, _refined_at
+    from freecad_mesher.core.parameters import MeshParameters
+    with pytest.raises(_NotRefined) as caught:
+        _refined_at(defect, RefinementSpots(), MeshParameters.from_kwargs(**parameters),
+                    take_inventory(Part.makeBox(10, 10, 10)), [])
+    return str(caught.value)
+
+
+def test_a_defect_not_refined_says_why():
+    """The error the user gets ends with why the mesh was not refined (again) there: spots far
+    under min_size, or a refined mesh over max_tets (a 10 mm cube at max_size 2 is about 1,600
+    tets, about 12,000 refined to 0.01 mm at one spot)."""
+    from freecad_mesher import NodesOffFaceError
+    off = NodesOffFaceError("1 node off Face1", spots=[[5.0, 5.0, 10.0]], sizes=[2e-5])
+    assert _refusal(off, max_size=2.0) == (
+        "the place asks for sizes of at most 2e-05 mm, under min_size / 10 = 0.004 mm")
+    fine = NodesOffFaceError("1 node off Face1", spots=[[5.0, 5.0, 10.0]], sizes=[0.01])
+    refusal = _refusal(fine, max_size=2.0, min_size=0.001, max_tets=5000)
+    assert refusal.startswith("the refined mesh: max_size 2, the size field (down to 0.01)")
+    assert refusal.endswith("more than max_tets = 5000; choose larger sizes or raise max_tets")

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..core.errors import (InvalidParameterError, LocalDefectError, MesherCrashedError, MeshingCancelledError,
                            MeshingError)
-from ..core.local_refinement import RefinementSpots
+from ..core.local_refinement import FINEST_FRACTION_OF_MIN_SIZE, RefinementSpots
 from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
 from ..core.native_runner import TETRAHEDRAL_PROGRAM, NativeCall, run_mesher
@@ -181,20 +181,22 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
             break
         except LocalDefectError as error:
             defects_per_run.append(f"{len(error.sizes)} {error.defect}")
-            refined = (_refined_at(error, spots, parameters, inventory, local_sizes)
-                       if spots.rounds < retries else None)
-            if refined is None:
-                failure = error
-            else:
-                attempt_parameters, spots = refined
-                report("refinement", spots.rounds, retries,
-                       f"{defects_per_run[-1]}: meshing again refined there ({spots.rounds} of {retries})")
-                continue
+            failure, why_not = error, []
+            if spots.rounds < retries:
+                try:
+                    attempt_parameters, spots = _refined_at(error, spots, parameters, inventory, local_sizes)
+                    report("refinement", spots.rounds, retries,
+                           f"{defects_per_run[-1]}: meshing again refined there ({spots.rounds} of {retries})")
+                    continue
+                except _NotRefined as refusal:
+                    why_not = [f"not refined {'again' if spots.rounds else 'there'}: {refusal}"]
+            elif retries:
+                why_not = [f"local_refinement_retries = {retries} spent"]
         except MeshingError as error:
-            failure = error
+            failure, why_not = error, []
         hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, parameters.min_size)
-        after = f" (after {spots.describe()})" if spots.rounds else ""
-        raise failure.reworded(f"{failure}{after}{hint}") from None
+        after = "; ".join(([f"after {spots.describe()}"] if spots.rounds else []) + why_not)
+        raise failure.reworded(f"{failure}{f' ({after})' if after else ''}{hint}") from None
     if spots.rounds:
         stats["local_refinement_retries"] = spots.rounds
         stats["defects_per_run"] = defects_per_run
@@ -267,22 +269,30 @@ def _native_run(folder, surface, native_call, local_sizes, parameters, report, s
     return native_mesh, stats
 
 
+class _NotRefined(Exception):
+    """Why a mesh failing at known places is not meshed again refined there."""
+
+
 def _refined_at(defect, spots, parameters, inventory, local_sizes):
     """(parameters, spots) of the next run, refined at the `defect`'s spots as well as at `spots`;
-    None when they are all far under min_size or that would ask for more tets than max_tets."""
-    spots = spots.with_spots(defect.spots, defect.sizes, parameters.min_size)
-    if spots is None:
-        return None
+    _NotRefined when they are all far under min_size, scipy is missing, or the refined mesh would
+    ask for more tets than max_tets."""
+    finest = FINEST_FRACTION_OF_MIN_SIZE * parameters.min_size
+    refined_spots = spots.with_spots(defect.spots, defect.sizes, parameters.min_size)
+    if refined_spots is None:
+        places = f"the {len(defect.sizes)} places ask" if len(defect.sizes) > 1 else "the place asks"
+        raise _NotRefined(f"{places} for sizes of at most {max(defect.sizes):.3g} mm, under "
+                          f"min_size / {1 / FINEST_FRACTION_OF_MIN_SIZE:g} = {finest:.3g} mm")
     try:
-        field = spots.size_field(parameters.max_size, _box_of(inventory), parameters.sampled_size_field)
-    except ImportError:  # scipy (Debian's python3-scipy; FreeCAD's own bundles carry it)
-        return None
+        field = refined_spots.size_field(parameters.max_size, _box_of(inventory), parameters.sampled_size_field)
+    except ImportError:  # Debian's python3-scipy; FreeCAD's own bundles carry it
+        raise _NotRefined("local refinement needs scipy, which this FreeCAD's Python lacks") from None
     refined = _with_size_field(parameters, field)
     try:
         _check_size(refined, inventory, local_sizes)
-    except InvalidParameterError:
-        return None
-    return refined, spots
+    except InvalidParameterError as error:
+        raise _NotRefined(f"the refined mesh: {error}") from None
+    return refined, refined_spots
 
 
 def _stop_if_cancelled(should_cancel):
