@@ -57,16 +57,33 @@ def test_a_defect_far_under_min_size_is_no_spot():
     assert RefinementSpots().with_spots([[4.0, 5.0, 6.0]], [1e-4], MIN_SIZE) is None
 
 
-def _refusal(defect, **parameters):
-    """Why the pipeline would not mesh a 10 mm cube again refined at `defect`'s spots."""
+def _refined_cube(defect, **parameters):
+    """The next run's parameters for a 10 mm cube that failed with `defect`."""
     import Part
     from freecad_mesher.app.inventory import take_inventory
-    from freecad_mesher.app.pipeline import _NotRefined, _refined_at
+    from freecad_mesher.app.pipeline import _refined_at
     from freecad_mesher.core.parameters import MeshParameters
+    return _refined_at(defect, RefinementSpots(), MeshParameters.from_kwargs(**parameters),
+                       take_inventory(Part.makeBox(10, 10, 10)), [])
+
+
+def _refusal(defect, **parameters):
+    """Why the pipeline would not mesh a 10 mm cube again refined at `defect`'s spots."""
+    from freecad_mesher.app.pipeline import _NotRefined
     with pytest.raises(_NotRefined) as caught:
-        _refined_at(defect, RefinementSpots(), MeshParameters.from_kwargs(**parameters),
-                    take_inventory(Part.makeBox(10, 10, 10)), [])
+        _refined_cube(defect, **parameters)
     return str(caught.value)
+
+
+def test_min_size_goes_down_to_the_finest_spot_and_no_further():
+    """The mesher must resolve the spots, but min_size holds over the whole part: it follows the
+    finest spot, not the field's / 50 as a user's size field's default does."""
+    from freecad_mesher import InvertedElementsError
+    for spot_size, min_size in ((0.01, 0.01), (0.1, 0.04)):  # the cube's default: max_size / 50
+        defect = InvertedElementsError("1 element inside out", spots=[[5.0, 5.0, 10.0]], sizes=[spot_size])
+        parameters, spots = _refined_cube(defect, max_size=2.0)
+        assert parameters.min_size == pytest.approx(min_size)
+        assert parameters.sampled_size_field.smallest == pytest.approx(spot_size) and spots.rounds == 1
 
 
 def test_a_defect_not_refined_says_why():
