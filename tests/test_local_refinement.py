@@ -75,15 +75,13 @@ def _refusal(defect, **parameters):
     return str(caught.value)
 
 
-def test_min_size_goes_down_to_the_finest_spot_and_no_further():
-    """The mesher must resolve the spots, but min_size holds over the whole part: it follows the
-    finest spot, not the field's / 50 as a user's size field's default does."""
+def test_a_default_min_size_follows_the_refined_field_and_a_users_stays():
     from freecad_mesher import InvertedElementsError
-    for spot_size, min_size in ((0.01, 0.01), (0.1, 0.04)):  # the cube's default: max_size / 50
-        defect = InvertedElementsError("1 element inside out", spots=[[5.0, 5.0, 10.0]], sizes=[spot_size])
-        parameters, spots = _refined_cube(defect, max_size=2.0)
-        assert parameters.min_size == pytest.approx(min_size)
-        assert parameters.sampled_size_field.smallest == pytest.approx(spot_size) and spots.rounds == 1
+    defect = InvertedElementsError("1 element inside out", spots=[[5.0, 5.0, 10.0]], sizes=[0.01])
+    parameters, spots = _refined_cube(defect, max_size=2.0)
+    assert parameters.sampled_size_field.smallest == pytest.approx(0.01) and spots.rounds == 1
+    assert parameters.min_size == pytest.approx(0.01 / 50)
+    assert _refined_cube(defect, max_size=2.0, min_size=0.02)[0].min_size == 0.02
 
 
 def test_a_defect_not_refined_says_why():

@@ -287,10 +287,10 @@ def _refined_at(defect, spots, parameters, inventory, local_sizes):
         field = refined_spots.size_field(parameters.max_size, _box_of(inventory), parameters.sampled_size_field)
     except ImportError:  # Debian's python3-scipy; FreeCAD's own bundles carry it
         raise _NotRefined("local refinement needs scipy, which this FreeCAD's Python lacks") from None
-    # The spots' sizes, not the field's / 50 as for a user's field: min_size is global, and a part
-    # whose markings are a micron high would be resolved down to them everywhere.
-    refined = dataclasses.replace(parameters, size_field=field,
-                                  min_size=min(parameters.min_size, float(refined_spots.sizes.min())))
+    # A default min_size follows the field's / 50, as for a user's field. The resistors' markings
+    # need it (0805 and 1206 keep 9 and 6 inverted after two rounds at the finest spot's size);
+    # min_size is global, so the refined run resolves every micron-high feature of the part.
+    refined = _with_size_field(parameters, field)
     try:
         _check_size(refined, inventory, local_sizes)
     except InvalidParameterError as error:
