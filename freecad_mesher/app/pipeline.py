@@ -11,7 +11,7 @@ import time
 import numpy as np
 
 from ..core.errors import (InvalidParameterError, LocalDefectError, MesherCrashedError, MeshingCancelledError,
-                           MeshingError)
+                           MeshingError, MeshingLimitError)
 from ..core.local_refinement import FINEST_FRACTION_OF_MIN_SIZE, RefinementSpots
 from ..core.medit import read_mesh, write_mesh
 from ..core.metric import metric_field_from
@@ -155,6 +155,14 @@ def isotropic_call(folder, local_sizes, parameters, executable):
     return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
 
 
+# A refined run may take this many times the first run's time, and at least REFINED_RUN_LEAST_S,
+# unless the user's time_limit_s says otherwise: a default min_size follows the finest spot / 50
+# over the whole part, and such a run can explode (Idflibs MSOP_10: 3.6 GB, over 20 minutes, where
+# its first run took about a minute); the user then gets the defect in minutes.
+REFINED_RUN_TIME_FACTOR = 5
+REFINED_RUN_LEAST_S = 60
+
+
 def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, report, should_cancel,
              check_face_nodes):
     """Mesh, snap, curve and check; where the mesh fails a check at known places (elements inside
@@ -166,8 +174,21 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
     defects_per_run = []
     retries = parameters.local_refinement_retries
     while True:
-        native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes,
-                                          attempt_parameters, report, should_cancel, started)
+        try:
+            native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes,
+                                              attempt_parameters, report, should_cancel, started)
+        except MeshingLimitError as error:
+            if not spots.rounds:
+                raise
+            # The defect being refined is what the user needs; the limit says why it stays.
+            own_limit_reached = (attempt_parameters.time_limit_s != parameters.time_limit_s
+                                 and time.monotonic() - started >= attempt_parameters.time_limit_s)
+            why_not = (f"the refined run did not finish within {refined_run_s:.0f} s ({REFINED_RUN_TIME_FACTOR:g} "
+                       f"times the first run's {first_run_s:.0f} s, at least {REFINED_RUN_LEAST_S:g}); set "
+                       f"time_limit_s to let it run longer" if own_limit_reached else f"the refined run stopped: {error}")
+            raise _final_error(failure, spots, [why_not], stats, inventory, parameters.min_size) from None
+        if not spots.rounds:
+            first_run_s = time.monotonic() - started
         _stop_if_cancelled(should_cancel)
         report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
         stats["tessellation_deflection"] = surface.deflection
@@ -185,6 +206,9 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
             if spots.rounds < retries:
                 try:
                     attempt_parameters, spots = _refined_at(error, spots, parameters, inventory, local_sizes)
+                    refined_run_s = max(REFINED_RUN_LEAST_S, REFINED_RUN_TIME_FACTOR * first_run_s)
+                    attempt_parameters = _with_own_time_limit(
+                        attempt_parameters, time.monotonic() - started + refined_run_s)
                     report("refinement", spots.rounds, retries,
                            f"{defects_per_run[-1]}: meshing again refined there ({spots.rounds} of {retries})")
                     continue
@@ -194,9 +218,7 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
                 why_not = [f"local_refinement_retries = {retries} spent"]
         except MeshingError as error:
             failure, why_not = error, []
-        hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, parameters.min_size)
-        after = "; ".join(([f"after {spots.describe()}"] if spots.rounds else []) + why_not)
-        raise failure.reworded(f"{failure}{f' ({after})' if after else ''}{hint}") from None
+        raise _final_error(failure, spots, why_not, stats, inventory, parameters.min_size) from None
     if spots.rounds:
         stats["local_refinement_retries"] = spots.rounds
         stats["defects_per_run"] = defects_per_run
@@ -267,6 +289,22 @@ def _native_run(folder, surface, native_call, local_sizes, parameters, report, s
     if len(native_mesh.tetrahedra) == 0:
         raise MesherCrashedError("the mesher returned no tetrahedra")
     return native_mesh, stats
+
+
+def _final_error(failure, spots, why_not, stats, inventory, min_size):
+    """`failure` saying what local refinement did before it and why it went no further, with a
+    hint at the likely cause from the failing run's `stats` or the part's small features."""
+    after = "; ".join(([f"after {spots.describe()}"] if spots.rounds else []) + why_not)
+    hint = merge_failure_hint(stats) or small_feature_hint(inventory.source, min_size)
+    return failure.reworded(f"{failure}{f' ({after})' if after else ''}{hint}")
+
+
+def _with_own_time_limit(parameters, limit_s):
+    """`parameters` with time limit `limit_s` (counted from the first run), unless the user's own
+    limit ends sooner."""
+    if parameters.time_limit_s is not None and parameters.time_limit_s <= limit_s:
+        return parameters
+    return dataclasses.replace(parameters, time_limit_s=limit_s)
 
 
 class _NotRefined(Exception):
