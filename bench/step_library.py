@@ -41,7 +41,7 @@ try:
                if "local_refinement_retries" in native else "")
     print(f"OK {{mesh.FemMesh.VolumeCount}} {{time.perf_counter() - start:.1f}} min dihedral {{quality.min_dihedral:.2f}}{{retries}}")
 except Exception as error:
-    print(f"FAILED {{type(error).__name__}}: {{error}}"[:400])
+    print(f"FAILED {{type(error).__name__}}: {{error}}"[:1500])
 """,
     "gmsh": """
 import sys, time
