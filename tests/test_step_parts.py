@@ -73,3 +73,20 @@ def test_without_retries_the_inverted_elements_are_an_error_that_leaves_the_docu
     assert "local refinement" not in str(caught.value)
     assert caught.value.spots.shape[1:] == (3,) and len(caught.value.spots) == len(caught.value.sizes) > 0
     assert [obj.Name for obj in doc.Objects] == [part.Name]
+
+
+def test_a_refined_run_that_explodes_stops_and_the_defect_it_refined_is_the_error(doc):
+    """SOD_523: 67 nodes of Face15 lie off it (a feature 1.7e-5 mm from it), and other faces miss
+    nodes too; the run refined there resolves the part's 1 um features everywhere (a default
+    min_size follows the finest spot / 50) and ran past 20 minutes. It now stops at 5 times the
+    first run's time, and make_mesh raises the node error with why it stayed; the document is
+    left as it was."""
+    shape = Part.read(f"{IDFLIBS}/SOD_523.stp")
+    part = add_part(doc, shape, "SOD_523")
+    with pytest.raises(freecad_mesher.NodesOffFaceError) as caught:
+        freecad_mesher.make_mesh(doc, part, max_size=shape.BoundBox.DiagonalLength / 15)
+    message = str(caught.value)
+    assert "mesh nodes on Face15 are farther from the face than its tolerance" in message
+    assert "meshing again with 1 round of local refinement at" in message
+    assert "stopped: it did not finish within" in message and "set time_limit_s to let it run longer" in message
+    assert [obj.Name for obj in doc.Objects] == [part.Name]

@@ -158,7 +158,7 @@ def isotropic_call(folder, local_sizes, parameters, executable):
 # A refined run may take this many times the first run's time, and at least REFINED_RUN_LEAST_S,
 # unless the user's time_limit_s says otherwise: a default min_size follows the finest spot / 50
 # over the whole part, and such a run can explode (Idflibs MSOP_10: 3.6 GB, over 20 minutes, where
-# its first run took about a minute); the user then gets the defect in minutes.
+# its first run took 27 s); the user then gets the defect in minutes.
 REFINED_RUN_TIME_FACTOR = 5
 REFINED_RUN_LEAST_S = 60
 
@@ -183,10 +183,11 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
             # The defect being refined is what the user needs; the limit says why it stays.
             own_limit_reached = (attempt_parameters.time_limit_s != parameters.time_limit_s
                                  and time.monotonic() - started >= attempt_parameters.time_limit_s)
-            why_not = (f"the refined run did not finish within {refined_run_s:.0f} s ({REFINED_RUN_TIME_FACTOR:g} "
-                       f"times the first run's {first_run_s:.0f} s, at least {REFINED_RUN_LEAST_S:g}); set "
-                       f"time_limit_s to let it run longer" if own_limit_reached else f"the refined run stopped: {error}")
-            raise _final_error(failure, spots, [why_not], stats, inventory, parameters.min_size) from None
+            stopped = (f"it did not finish within {refined_run_s:.0f} s ({REFINED_RUN_TIME_FACTOR:g} times the "
+                       f"first run's {first_run_s:.0f} s, at least {REFINED_RUN_LEAST_S:g}); set time_limit_s to "
+                       f"let it run longer" if own_limit_reached else str(error))
+            raise _final_error(failure, RefinementSpots(), [f"meshing again with {spots.describe()} stopped: {stopped}"],
+                               stats, inventory, parameters.min_size) from None
         if not spots.rounds:
             first_run_s = time.monotonic() - started
         _stop_if_cancelled(should_cancel)
