@@ -13,6 +13,10 @@ from .size_field import BackgroundSizes, size_field_from
 ELEMENT_ORDERS = ("1st", "2nd")
 LOCAL_SIZE_KINDS = ("Solid", "Face", "Edge", "Vertex")
 
+# The default min_size is the finest size over this: the native guard against endless refinement
+# at small input angles.
+MIN_SIZE_FRACTION = 1 / 50
+
 # Volume of the regular tetrahedron of edge h is h^3 / (6 sqrt 2); Delaunay refinement with a
 # radius-edge bound of 2 lands at roughly 1.5 times the regular count (measured on boxes).
 _TETS_PER_REGULAR_TET = 1.5
@@ -64,7 +68,7 @@ class MeshParameters:
                 f"size_from_curvature is elements per 2 pi radians of a curved face: 0 (off) or at "
                 f"least 3, got {self.size_from_curvature:g}")
         if self.min_size is None:
-            self.min_size = self.finest_size / 50.0
+            self.min_size = self.finest_size * MIN_SIZE_FRACTION
         self.min_size = _positive_length("min_size", self.min_size)
         if self.min_size > self.max_size:
             raise InvalidParameterError(
@@ -109,8 +113,16 @@ class MeshParameters:
         """The smallest size asked for anywhere: max_size, a smaller local size or the size
         field's smallest (once sampled: a function's is known only over the part)."""
         field = self.sampled_size_field
-        return min([self.max_size] + [size for _, _, size in self.local_sizes]
-                   + ([field.smallest] if field is not None else []))
+        return min([self._finest_size_without_field] + ([field.smallest] if field is not None else []))
+
+    @property
+    def _finest_size_without_field(self):
+        return min([self.max_size] + [size for _, _, size in self.local_sizes])
+
+    @property
+    def min_size_is_default(self):
+        """Whether min_size is the default a fraction of finest_size (given None, or that value)."""
+        return self.min_size == self.finest_size * MIN_SIZE_FRACTION
 
     @property
     def sampled_size_field(self):
@@ -149,7 +161,7 @@ class MeshParameters:
         """Command-line options of the fcm-tet executable (native/README.md)."""
         return [
             "--max-size", repr(self.max_size),
-            "--min-size", repr(self.min_size),
+            *self._min_size_arguments(),
             "--facet-distance", repr(self.facet_distance),
             "--facet-radius-edge", repr(self.facet_radius_edge),
             "--radius-edge-ratio", repr(self.radius_edge_ratio),
@@ -157,6 +169,16 @@ class MeshParameters:
             # Vertices are about a sixth of the tets in a Delaunay tet mesh; keep a margin.
             "--max-vertices", str(max(1000, self.max_tets // 3)),
         ]
+
+
+    def _min_size_arguments(self):
+        """A default min_size with a size field follows the field where it is finer than the
+        other sizes: native's guard is then the smaller of the fraction of those sizes and of the
+        field at the element, so a field refined at a few places lowers it there only."""
+        if self.sampled_size_field is None or not self.min_size_is_default:
+            return ["--min-size", repr(self.min_size)]
+        return ["--min-size", repr(self._finest_size_without_field * MIN_SIZE_FRACTION),
+                "--min-size-field-fraction", repr(MIN_SIZE_FRACTION)]
 
 
 def _local_size(entry):

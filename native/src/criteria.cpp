@@ -119,6 +119,19 @@ SizeField::SizeField(const Psc& psc, double max_size, const std::vector<LocalSiz
 
 double SizeField::at(const Point& x) const { return background_ ? background_->at(x) : HUGE_VAL; }
 
+MinSizeGuard::MinSizeGuard(double min_size, double field_fraction, const SizeField& sizes)
+    : min_size_(min_size), field_fraction_(field_fraction), sizes_(sizes) {
+  lowest_ = field_fraction > 0 && sizes.background()
+                ? std::min(min_size, field_fraction * sizes.background()->smallest())
+                : min_size;
+}
+
+bool MinSizeGuard::below(double length, const Point& x) const {
+  if (length >= min_size_) return false;
+  if (length < lowest_) return true;
+  return length < field_fraction_ * sizes_.at(x);  // only between the two, so a field walk is rare
+}
+
 // Each edge against the field at its midpoint, not the element against the field at its centroid:
 // crease segments are bounded at their midpoints too (protecting_balls.cpp), so a protected
 // segment, which refinement cannot break, never makes its cells and facets too big. Measured at
@@ -147,7 +160,8 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
                      CGAL::squared_distance(p[2], p[0])};
   Assessment result;
   result.priority = facet.squared_ball_radius;
-  result.shortest_edge = std::sqrt(*std::min_element(edge2, edge2 + 3));
+  const double shortest = std::sqrt(*std::min_element(edge2, edge2 + 3));
+  result.below_min_size = criteria.min_size.below(shortest, CGAL::centroid(p[0], p[1], p[2]));
   double longest2 = *std::max_element(edge2, edge2 + 3);
 
   bool topology_ok = facet.surface_hits == 1;  // several hits: the dual edge crosses a fold
@@ -156,7 +170,7 @@ Assessment assess_facet(const RestrictedDelaunay& rd, const Criteria& criteria, 
     result.defect = Defect::topology;
   } else if (criteria.sizes.exceeded(longest2, criteria.sizes.facet(facet.patch), p, 3)) {
     result.defect = Defect::size;
-  } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * result.shortest_edge)) {
+  } else if (facet.squared_ball_radius > CGAL::square(criteria.facet_radius_edge * shortest)) {
     // Radius of the surface Delaunay ball, not of the triangle: it is the distance at which the
     // Steiner point lands from every other vertex, so refining for it never creates shorter
     // edges (with unweighted vertices it is the circumradius on a flat patch).
@@ -219,9 +233,10 @@ Assessment assess_cell(const RestrictedDelaunay& rd, const Criteria& criteria, C
       shortest2 = std::min(shortest2, e2);
       longest2 = std::max(longest2, e2);
     }
-  result.shortest_edge = std::sqrt(shortest2);
   const Point corners[4] = {position(c->vertex(0)), position(c->vertex(1)), position(c->vertex(2)),
                             position(c->vertex(3))};
+  result.below_min_size =
+      criteria.min_size.below(std::sqrt(shortest2), CGAL::centroid(corners[0], corners[1], corners[2], corners[3]));
   // Four (nearly) coplanar vertices, e.g. cocircular samples of two parallel circular creases:
   // the weights can make such a cell look round in the power metric, so test it unweighted.
   double volume6 = std::abs(CGAL::determinant(corners[1] - corners[0], corners[2] - corners[0], corners[3] - corners[0]));

@@ -52,9 +52,28 @@ class SizeField {
   std::shared_ptr<const BackgroundSizes> background_;  // shared by the copies in Criteria
 };
 
+// The min_size guard: no element with an edge under it is refined and no point closer than it to
+// a vertex is inserted, so that refinement ends at small input angles. It is min_size, or with a
+// field fraction F > 0 the smaller of min_size and F times the background field at the element:
+// a field refined at a few places (the Python side's local refinement) then lowers the guard
+// there only. A guard lowered everywhere let refinement run on at every sharp corner of the part
+// (Idflibs' capacitor, MSOP_10, SOD_523: refined runs 5 times slower than the first, unfinished).
+class MinSizeGuard {
+ public:
+  MinSizeGuard(double min_size, double field_fraction, const SizeField& sizes);
+  // Whether `length`, measured at x, is under the guard.
+  bool below(double length, const Point& x) const;
+  // The guard's smallest value anywhere.
+  double lowest() const { return lowest_; }
+
+ private:
+  double min_size_, field_fraction_, lowest_;
+  SizeField sizes_;
+};
+
 struct Criteria {
   double max_size;
-  double min_size;
+  MinSizeGuard min_size;
   double facet_distance;
   double facet_radius_edge;
   double cell_radius_edge;
@@ -67,9 +86,9 @@ enum class Defect { none, size, approximation, shape, topology, flat, cap };
 struct Assessment {
   Defect defect = Defect::none;
   double priority = 0;       // larger first
-  double shortest_edge = 0;  // for the min_size guard
+  bool below_min_size = false;  // its shortest edge is under the min_size guard
   bool bad() const { return defect != Defect::none; }
-  bool guarded(const Criteria& c) const { return shortest_edge < c.min_size; }
+  bool guarded() const { return below_min_size; }
   int cap_facet = -1;        // Defect::cap: the restricted facet whose surface center refines it
 };
 

@@ -14,7 +14,8 @@ namespace {
 using namespace fcm::cli;
 
 const char* kUsage =
-    "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--facet-distance E]\n"
+    "usage: fcm-tet INPUT.mesh OUTPUT.mesh --max-size H [--min-size H] [--min-size-field-fraction F]\n"
+    "               [--facet-distance E]\n"
     "               [--facet-radius-edge R] [--radius-edge-ratio R] [--seed N] [--max-vertices N]\n"
     "               [--mode refine|refine-then-optimize|interleaved] [--batches half|independent-sets]\n"
     "               [--nodt-iterations N]\n"
@@ -49,6 +50,8 @@ CommandLine parse(int argc, char** argv) {
       has_max_size = true;
     } else if (arg == "--min-size") {
       cl.parameters.min_size = parse_positive(arg, value());
+    } else if (arg == "--min-size-field-fraction") {
+      cl.parameters.min_size_field_fraction = parse_number(arg, value());
     } else if (arg == "--facet-distance") {
       cl.parameters.facet_distance = parse_positive(arg, value());
     } else if (arg == "--facet-radius-edge") {

@@ -62,6 +62,8 @@ MeshParameters resolve_parameters(const MeshParameters& requested) {
   if (p.facet_distance == 0) p.facet_distance = p.max_size / 10;
   require(std::isfinite(p.min_size) && p.min_size > 0 && p.min_size <= p.max_size,
           "--min-size must be positive and not above --max-size");
+  require(std::isfinite(p.min_size_field_fraction) && p.min_size_field_fraction >= 0 && p.min_size_field_fraction <= 1,
+          "--min-size-field-fraction must be in [0, 1]");
   require(std::isfinite(p.facet_distance) && p.facet_distance > 0, "--facet-distance must be positive");
   require(p.size_field.points.size() == 3 * p.size_field.sizes.size(), "--size-field needs one point per size");
   // Delaunay refinement terminates only for radius-edge bounds of at least 1 (facets) and 2 (cells)
@@ -130,12 +132,14 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
 
   progress("initialize", 0, 1, "AABB trees and crease protection");
   AabbDomain domain(psc, parameters.max_size);
-  CreaseProtection protection(psc, domain, sizes, parameters.min_size, parameters.facet_distance);
+  const MinSizeGuard min_size(parameters.min_size, parameters.min_size_field_fraction, sizes);
+  stats.set("min_size_guard_lowest", min_size.lowest());
+  CreaseProtection protection(psc, domain, sizes, min_size, parameters.facet_distance);
   RestrictedDelaunay rd(domain);
   initialize_mesh(rd, protection, parameters.max_size);
   lap("initialize");
 
-  Criteria criteria{parameters.max_size, parameters.min_size, parameters.facet_distance, parameters.facet_radius_edge,
+  Criteria criteria{parameters.max_size, min_size, parameters.facet_distance, parameters.facet_radius_edge,
                     parameters.radius_edge_ratio, sizes, input_angles.crease_angles};
   Refinement refinement(rd, protection, criteria, parameters.max_vertices, progress);
   refinement.set_estimated_vertices(estimate_vertex_count(psc, sizes));

@@ -58,8 +58,8 @@ double shortest_adjacent_segment(const CreaseProtection::Chain& chain, std::size
 double distance(const Point& a, const Point& b) { return std::sqrt(CGAL::squared_distance(a, b)); }
 }  // namespace
 
-CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, double min_size,
-                                   double max_chord_error)
+CreaseProtection::CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes,
+                                   const MinSizeGuard& min_size, double max_chord_error)
     : psc_(psc), domain_(domain), sizes_(sizes), min_size_(min_size), max_chord_error_(max_chord_error) {
   corner_ball_of_vertex_.assign(psc.points.size(), -1);
   corner_creases_.assign(psc.points.size(), {});
@@ -134,7 +134,8 @@ int CreaseProtection::add_crease_ball(int chain, double arc) {
 
 bool CreaseProtection::can_split(int chain, int k) const {
   const Chain& c = chains_[chain];
-  return c.arc[k + 1] - c.arc[k] >= 2 * min_size_;
+  const double half = 0.5 * (c.arc[k + 1] - c.arc[k]);
+  return !min_size_.below(half, psc_.creases[chain].point_at(c.arc[k] + half, psc_.points));
 }
 
 void CreaseProtection::insert_split(int chain, int k) {

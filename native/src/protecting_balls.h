@@ -25,7 +25,7 @@ class CreaseProtection {
  public:
   // Segments are at most sizes.crease(id) long, sizes.corner(v) next to a corner v, and the
   // background field's size at their ends and midpoint.
-  CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, double min_size,
+  CreaseProtection(const Psc& psc, const AabbDomain& domain, const SizeField& sizes, const MinSizeGuard& min_size,
                    double max_chord_error);
 
   const std::vector<ProtectingBall>& balls() const { return balls_; }
@@ -74,7 +74,8 @@ class CreaseProtection {
   const Psc& psc_;
   const AabbDomain& domain_;
   const SizeField& sizes_;
-  double min_size_, max_chord_error_;
+  MinSizeGuard min_size_;
+  double max_chord_error_;
   std::vector<ProtectingBall> balls_;
   std::vector<Chain> chains_;
   std::vector<int> corner_ball_of_vertex_;           // PSC vertex -> ball, -1 if not a corner

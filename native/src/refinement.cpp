@@ -26,13 +26,13 @@ Refinement::Refinement(RestrictedDelaunay& rd, CreaseProtection& protection, con
 void Refinement::consider_facet(CellHandle c, int i) {
   if (!c->info().facets[i].restricted()) return;
   Assessment a = assess_facet(rd_, criteria_, c, i);
-  if (a.bad() && !a.guarded(criteria_)) facet_queue_.push({a.priority, c->info().id, c, i});
+  if (a.bad() && !a.guarded()) facet_queue_.push({a.priority, c->info().id, c, i});
 }
 
 void Refinement::consider_cell(CellHandle c) {
   if (!c->info().inside) return;
   Assessment a = assess_cell(rd_, criteria_, c);
-  if (a.bad() && !a.guarded(criteria_)) cell_queue_.push({a.priority, c->info().id, c, -1});
+  if (a.bad() && !a.guarded()) cell_queue_.push({a.priority, c->info().id, c, -1});
 }
 
 void Refinement::enqueue(const std::vector<CellHandle>& fresh) {
@@ -134,7 +134,7 @@ MeshStatus Refinement::refine_slivers(double bound, long& inserted) {
   for (auto [id, c] : slivers) {
     if (c->info().id != id) continue;  // destroyed by an earlier point
     if (split_sliver_crease_edge(c, bound)) continue;
-    if (assess_cell(rd_, criteria_, c).guarded(criteria_)) {
+    if (assess_cell(rd_, criteria_, c).guarded()) {
       ++skipped_guard_;
       continue;
     }

@@ -1,5 +1,6 @@
 #include "steiner_points.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fcm {
@@ -12,7 +13,7 @@ constexpr double kCapBallRatio = 2;
 constexpr double kTangentCrease = 30;
 
 // The last check every candidate goes through: never insert inside a protecting ball (that would
-// hide the point and could break the protected crease edges) nor closer than min_size to a vertex.
+// hide the point and could break the protected crease edges) nor closer than the min_size guard to a vertex.
 // `near`: the element refined, next to p, where the point location starts.
 SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, const Point& p, VertexInfo info,
                      CellHandle near) {
@@ -23,7 +24,7 @@ SteinerPoint checked(const RestrictedDelaunay& rd, const Criteria& criteria, con
   if (power < 0 && nearest->info().ball >= 0) {
     result.action = SteinerAction::refine_protection;
     result.ball = nearest->info().ball;
-  } else if (power < criteria.min_size * criteria.min_size) {
+  } else if (criteria.min_size.below(std::sqrt(std::max(power, 0.0)), p)) {
     result.action = SteinerAction::skip;
   } else {
     result.action = SteinerAction::insert;
@@ -50,7 +51,7 @@ VertexHandle largest_tangent_crease_ball(CellHandle c, const Criteria& criteria)
 }  // namespace
 
 SteinerPoint facet_steiner_point(const RestrictedDelaunay& rd, const Criteria& criteria, CellHandle c, int i) {
-  if (assess_facet(rd, criteria, c, i).guarded(criteria)) return SteinerPoint();
+  if (assess_facet(rd, criteria, c, i).guarded()) return SteinerPoint();
   const FacetInfo& facet = c->info().facets[i];
   VertexInfo info;
   info.dimension = VertexDimension::patch;

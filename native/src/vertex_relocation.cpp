@@ -22,12 +22,12 @@ int VertexRelocation::count_bad(CellHandle c) const {
   int bad = 0;
   if (is_mesh_cell(c)) {
     Assessment a = assess_cell(rd_, criteria_, c);
-    bad += a.bad() && !a.guarded(criteria_);
+    bad += a.bad() && !a.guarded();
   }
   for (int i = 0; i < 4; ++i)
     if (c->info().facets[i].restricted()) {
       Assessment a = assess_facet(rd_, criteria_, c, i);
-      bad += a.bad() && !a.guarded(criteria_);
+      bad += a.bad() && !a.guarded();
     }
   return bad;
 }

@@ -58,6 +58,26 @@ fcm_check(bad_local_size two_boxes --args "--max-size 3 --local-sizes ${CMAKE_CU
 set(FIELD_ARGS "--size-field ${PSC_DIR}/field_long_box.mesh")
 fcm_check(size_field_long_box long_box --args "--max-size 8 ${FIELD_ARGS} ${PSC_DIR}/field_long_box.sol"
           --expect-max-edge "5,1.2500001" --expect-stat "vertices<=8000" --expect-stat "min_dihedral>=15")
+# The min_size guard follows the field locally (--min-size-field-fraction, criteria.h). A spot
+# refined to 0.05 mm (field_wedge_spot) on the far side of a 3-degree wedge lowers the guard to
+# 0.02 x 0.05 = 0.001 there, and the 3-degree tip keeps the guard of 0.04: the mesh is the one
+# with 0.04 everywhere (3,198 vertices, 1.7 s). With 0.001 everywhere, as before the guard followed
+# the field, the tip refines on: not finished after 300 s (after 100 s on 6, 10 and 15-degree
+# wedges). The tip is not resolved at 0.04 either (730 topology violations), so no fcm_check.
+set(WEDGE_SPOT_FIELD "--size-field;${PSC_DIR}/field_wedge_spot.mesh;${PSC_DIR}/field_wedge_spot.sol")
+add_test(NAME min_size_guard_local_at_the_tip
+         COMMAND ${CMAKE_COMMAND} -DFCM_TET=$<TARGET_FILE:fcm-tet> -DINPUT=${PSC_DIR}/wedge3.mesh
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/min_size_guard_local
+                 "-DARGS=--max-size;2;--min-size;0.04;--min-size-field-fraction;0.02;${WEDGE_SPOT_FIELD}"
+                 "-DARGS2=--max-size;2;--min-size;0.04;${WEDGE_SPOT_FIELD}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.cmake)
+set_tests_properties(min_size_guard_local_at_the_tip PROPERTIES TIMEOUT 60)
+# On the 30-degree wedge, a valid mesh, the guard's lowest is that fraction of the field's smallest.
+fcm_check(min_size_guard_follows_field wedge
+          --args "--max-size 2 --min-size 0.04 --min-size-field-fraction 0.02 --size-field ${PSC_DIR}/field_wedge_spot.mesh ${PSC_DIR}/field_wedge_spot.sol"
+          --expect-stat "min_size_guard_lowest<=0.0010001" --expect-stat "min_size_guard_lowest>=0.0009999"
+          --expect-stat "min_dihedral>=20")
+fcm_check(bad_min_size_field_fraction cube --args "--max-size 2 --min-size-field-fraction 2" --expect-exit 3
+          --expect-message "min-size-field-fraction must be in")
 # Bad .sol files: exit 3, the message names the fault.
 function(fcm_bad_size_field name message)
   fcm_check(bad_size_field_${name} long_box --args "--max-size 8 ${FIELD_ARGS} ${PSC_DIR}/bad_field_${name}.sol"

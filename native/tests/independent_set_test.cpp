@@ -40,10 +40,10 @@ long steiner_insertions(const fcm::Refinement& refinement) {
 long mesh(const fcm::Psc& psc, double max_size, bool interleaved) {
   fcm::AabbDomain domain(psc);
   fcm::SizeField sizes(psc, max_size, {});
-  fcm::CreaseProtection protection(psc, domain, sizes, max_size / 50, max_size / 10);
+  fcm::CreaseProtection protection(psc, domain, sizes, fcm::MinSizeGuard(max_size / 50, 0, sizes), max_size / 10);
   fcm::RestrictedDelaunay rd(domain);
   fcm::initialize_mesh(rd, protection, max_size);
-  fcm::Criteria criteria{max_size, max_size / 50, max_size / 10, 2.0, 2.0, sizes};
+  fcm::Criteria criteria{max_size, fcm::MinSizeGuard(max_size / 50, 0, sizes), max_size / 10, 2.0, 2.0, sizes};
   fcm::ProgressCallback quiet = [](const std::string&, long, long, const std::string&) {};
   fcm::Refinement refinement(rd, protection, criteria, 5000000, quiet);
   long inserted = 0;
@@ -61,7 +61,7 @@ long mesh(const fcm::Psc& psc, double max_size, bool interleaved) {
 void independent_regions(const fcm::Psc& psc, double max_size) {
   fcm::AabbDomain domain(psc);
   fcm::SizeField sizes(psc, max_size, {});  // the protection keeps a reference to it
-  fcm::CreaseProtection protection(psc, domain, sizes, max_size / 50, max_size / 10);
+  fcm::CreaseProtection protection(psc, domain, sizes, fcm::MinSizeGuard(max_size / 50, 0, sizes), max_size / 10);
   fcm::RestrictedDelaunay rd(domain);
   fcm::initialize_mesh(rd, protection, max_size);
   fcm::IndependentSet set(rd);

@@ -308,15 +308,15 @@ def bad_multi_solid_inputs():
     }
 
 
-def size_field(fine, gradient, box_min, box_max, counts):
-    """A background grid over a box and its sizes, fine + gradient * x (MEDIT .mesh and .sol
-    texts; the .mesh also has a section of Mmg's and one tetrahedron, which fcm-tet skips)."""
+def size_field(size_at, box_min, box_max, counts):
+    """A background grid over a box and its sizes size_at(x, y, z) (MEDIT .mesh and .sol texts;
+    the .mesh also has a section of Mmg's and one tetrahedron, which fcm-tet skips)."""
     axes = [[lo + (hi - lo) * i / (n - 1) for i in range(n)] for lo, hi, n in zip(box_min, box_max, counts)]
     points = [(x, y, z) for x in axes[0] for y in axes[1] for z in axes[2]]
     mesh = ["MeshVersionFormatted 2", "Dimension 3", "Vertices", str(len(points))]
     mesh += ["%.17g %.17g %.17g 0" % p for p in points]
     mesh += ["RequiredVertices", "1", "1", "Tetrahedra", "1", "1 2 %d %d 0" % (counts[2] + 1, counts[1] * counts[2] + 1), "End", ""]
-    sizes = ["%.17g" % (fine + gradient * x) for x, _, _ in points]
+    sizes = ["%.17g" % size_at(*p) for p in points]
     return "\n".join(mesh), sizes
 
 
@@ -326,8 +326,10 @@ def sol_text(sizes, count=None, field="1 1"):
 
 
 def write_size_fields(outdir):
-    """field_long_box: 1 mm at x = 0 growing to 6 mm at x = 100 over the long box; bad variants."""
-    mesh, sizes = size_field(1.0, 0.05, (-1.0, -1.0, -1.0), (101.0, 11.0, 11.0), (13, 3, 3))
+    """field_long_box: 1 mm at x = 0 growing to 6 mm at x = 100 over the long box; bad variants.
+    field_wedge_spot: 0.05 mm at (9, 2.5, 2.5) on the wedge's far side, growing by 0.3 mm/mm up
+    to 2 mm, as the pipeline's local refinement grades a spot (a grid node sits on the spot)."""
+    mesh, sizes = size_field(lambda x, y, z: 1.0 + 0.05 * x, (-1.0, -1.0, -1.0), (101.0, 11.0, 11.0), (13, 3, 3))
     negative = sizes[:2] + ["-0.5"] + sizes[3:]
     files = {
         "field_long_box.mesh": mesh,
@@ -339,6 +341,10 @@ def write_size_fields(outdir):
         "bad_field_nan.sol": sol_text(sizes[:6] + ["nan"] + sizes[7:]),
         "bad_field_no_section.sol": "MeshVersionFormatted 2\nDimension 3\nEnd\n",
     }
+    spot = (9.0, 2.5, 2.5)
+    wedge_mesh, wedge_sizes = size_field(lambda *p: min(2.0, 0.05 + 0.3 * math.dist(p, spot)),
+                                         (-1.0, -1.0, -1.0), (11.0, 7.0, 6.0), (25, 17, 15))
+    files.update({"field_wedge_spot.mesh": wedge_mesh, "field_wedge_spot.sol": sol_text(wedge_sizes)})
     for name, text in files.items():
         with open(os.path.join(outdir, name), "w") as f:
             f.write(text)
@@ -355,6 +361,7 @@ def main(outdir):
         "cylinder": cylinder(5.0, 10.0).text(),
         "washer": washer(10.0, 5.0, 3.0, sectors=24, layers=2, rings=2).text(),
         "wedge": wedge(30.0, 10.0, 5.0).text(),
+        "wedge3": wedge(3.0, 10.0, 5.0).text(),
         "plate": box(20.0, 20.0, 1.0, 1.0).text(),
         # Multi-solid: two boxes sharing a face (creases with 3 patches), four boxes around one
         # vertical edge (a crease with 4 interface patches), and the bad variants.

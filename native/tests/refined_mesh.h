@@ -35,10 +35,10 @@ struct RefinedMesh {
   RefinedMesh(const fcm::Psc& psc, double max_size)
       : domain(psc, max_size),
         sizes(psc, max_size, {}),
-        protection(psc, domain, sizes, max_size / 50, max_size / 10),
+        protection(psc, domain, sizes, fcm::MinSizeGuard(max_size / 50, 0, sizes), max_size / 10),
         rd(domain) {
     fcm::initialize_mesh(rd, protection, max_size);
-    fcm::Criteria criteria{max_size, max_size / 50, max_size / 10, 2.0, 2.0, sizes};
+    fcm::Criteria criteria{max_size, fcm::MinSizeGuard(max_size / 50, 0, sizes), max_size / 10, 2.0, 2.0, sizes};
     fcm::ProgressCallback quiet = [](const std::string&, long, long, const std::string&) {};
     fcm::Refinement refinement(rd, protection, criteria, 5000000, quiet);
     long inserted = 0;

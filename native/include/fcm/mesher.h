@@ -45,6 +45,9 @@ SizeSamples read_size_field(const std::string& mesh_path, const std::string& sol
 struct MeshParameters {
   double max_size = 0;           // required, > 0
   double min_size = 0;           // 0 = max_size / 50
+  // > 0: the guard is the smaller of min_size and this times the size field at the element
+  // (MinSizeGuard); 0: min_size everywhere.
+  double min_size_field_fraction = 0;
   double facet_distance = 0;     // 0 = max_size / 10
   double facet_radius_edge = 2.0;
   double radius_edge_ratio = 2.0;
