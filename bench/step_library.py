@@ -4,10 +4,13 @@
                                                  [--meshers ours,gmsh,netgen] [--timeout 300]
 
 Each part at h = its bounding-box diagonal / divisor: ours through make_mesh (tet10, defaults,
-so every self-check applies), Gmsh (2nd order, MeshSizeFromCurvature 12, as FreeCAD's Gmsh
-objects) and Netgen (1st order, OCC input). Each run is its own process with a time limit, so a
-peer that hangs or crashes costs one row. Prints one row per part and mesher: tets and seconds,
-or the failure.
+so every self-check applies), Gmsh (2nd order, MeshSizeFromCurvature 12, no high-order
+optimization, as FreeCAD's Gmsh objects) and Netgen (OCC input, then SecondOrder(), which puts
+the mid-nodes on the CAD). The peers' tet10 elements go through our Jacobian check
+(tet10_validity.py: CalculiX stops on an element with a Jacobian <= 0); our node-on-face check is
+not applied to them. Each run is its own process with a time limit, so a peer that hangs or
+crashes costs one row. Prints one row per part and mesher: tets and seconds (and the peers'
+inverted tet10), or the failure.
 """
 import argparse
 import glob
@@ -46,6 +49,9 @@ except Exception as error:
     "gmsh": """
 import sys, time
 import gmsh
+import numpy as np
+sys.path[:0] = [sys.argv[3], sys.argv[3] + "/bench"]
+from tet10_validity import inverted_tet10
 gmsh.initialize()
 gmsh.option.setNumber("General.Terminal", 0)
 gmsh.model.occ.importShapes(sys.argv[1])
@@ -56,17 +62,32 @@ gmsh.option.setNumber("Mesh.ElementOrder", 2)
 start = time.perf_counter()
 try:
     gmsh.model.mesh.generate(3)
-    print(f"OK {sum(len(t) for t in gmsh.model.mesh.getElements(3)[1])} {time.perf_counter() - start:.1f}")
+    seconds = time.perf_counter() - start
+    types, element_tags, element_nodes = gmsh.model.mesh.getElements(3)
+    tags, coordinates, _ = gmsh.model.mesh.getNodes()
+    row_of = np.zeros(int(tags.max()) + 1, dtype=int)
+    row_of[tags.astype(int)] = np.arange(len(tags))
+    tet10 = np.concatenate([nodes for kind, nodes in zip(types, element_nodes) if kind == 11]).astype(int)
+    points = coordinates.reshape(-1, 3)[row_of[tet10.reshape(-1, 10)]]
+    print(f"OK {sum(len(t) for t in element_tags)} {seconds:.1f} tet10 with a Jacobian <= 0: {inverted_tet10(points)}")
 except Exception as error:
     print(f"FAILED {error}"[:400])
 """,
+    # 2nd order as FreeCAD's Netgen objects make it: mid-nodes put on the CAD by SecondOrder().
     "netgen": """
 import sys, time
+import numpy as np
+sys.path[:0] = [sys.argv[3], sys.argv[3] + "/bench"]
+from tet10_validity import inverted_tet10
 from netgen.occ import OCCGeometry
 start = time.perf_counter()
 try:
     mesh = OCCGeometry(sys.argv[1]).GenerateMesh(maxh=float(sys.argv[2]))
-    print(f"OK {len(mesh.Elements3D())} {time.perf_counter() - start:.1f}")
+    mesh.SecondOrder()
+    seconds = time.perf_counter() - start
+    coordinates = np.array([point.p for point in mesh.Points()])
+    elements = np.array([[point.nr - 1 for point in element.points] for element in mesh.Elements3D()])
+    print(f"OK {len(elements)} {seconds:.1f} tet10 with a Jacobian <= 0: {inverted_tet10(coordinates[elements])}")
 except Exception as error:
     print(f"FAILED {error}"[:400])
 """,
@@ -81,7 +102,7 @@ def diagonal(path):
 def run(mesher, path, size, timeout):
     script = RUNS[mesher].format(tests=str(REPOSITORY / "tests")) if mesher == "ours" else RUNS[mesher]
     try:
-        done = subprocess.run([sys.executable, "-c", script, path, repr(size)], capture_output=True,
+        done = subprocess.run([sys.executable, "-c", script, path, repr(size), str(REPOSITORY)], capture_output=True,
                               text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return f"no answer within {timeout} s"
