@@ -32,7 +32,7 @@ BackgroundSizes::BackgroundSizes(const SizeSamples& samples) : sizes_(samples.si
   triangulation_.insert(sites.begin(), sites.end());
   if (triangulation_.dimension() < 3) return;  // no cells: every query takes the nearest sample
   for (const auto& site : sites) box_ += site.first.bbox();
-  buckets_per_axis_ = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(sites.size()))));
+  buckets_per_axis_ = std::max(1, static_cast<int>(3 * std::cbrt(static_cast<double>(sites.size()))));
   const int n = buckets_per_axis_;
   bucket_cells_.reserve(static_cast<std::size_t>(n) * n * n);
   Delaunay::Cell_handle previous;

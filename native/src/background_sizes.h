@@ -38,9 +38,11 @@ class BackgroundSizes {
   Delaunay triangulation_;
   std::vector<double> sizes_;
   double smallest_ = HUGE_VAL;
-  // A grid of about one bucket per sample over the samples' box, each with the cell holding its
+  // A grid of about 27 buckets per sample over the samples' box, each with the cell holding its
   // center: a walk from there crosses a few cells. Walking from the previous query's cell cost a
-  // quarter of the meshing time, the refinement jumping across the part between elements.
+  // quarter of the meshing time, the refinement jumping across the part between elements. One
+  // bucket per sample left long walks where samples crowd (a local refinement's spots): Idflibs
+  // EPL22's refined run took 8 % more CPU time (77 s against 71, the same mesh).
   CGAL::Bbox_3 box_;
   int buckets_per_axis_ = 1;
   std::vector<Delaunay::Cell_handle> bucket_cells_;
