@@ -75,18 +75,31 @@ def _refusal(defect, **parameters):
     return str(caught.value)
 
 
-def test_a_default_min_size_follows_the_refined_field_and_a_users_stays():
-    """A default min_size reaches down to the finest spot / 50, but the native guard is that
-    fraction of the field where the field is finer (at the spots) and max_size / 50 elsewhere;
-    a user's min_size is the guard everywhere."""
+def test_a_default_min_size_follows_the_refined_field_over_the_whole_part_and_a_users_stays():
+    """A refined run's default min_size is the finest spot / 50, and the native guard is that
+    everywhere (RefinementSpots.size_field says why); a user's min_size stays."""
     from freecad_mesher import InvertedElementsError
     defect = InvertedElementsError("1 element inside out", spots=[[5.0, 5.0, 10.0]], sizes=[0.01])
     parameters, spots = _refined_cube(defect, max_size=2.0)
     assert parameters.sampled_size_field.smallest == pytest.approx(0.01) and spots.rounds == 1
     assert parameters.min_size == pytest.approx(0.01 / 50)
-    assert _guard_arguments(parameters) == ["--min-size", repr(2.0 / 50), "--min-size-field-fraction", repr(1 / 50)]
+    assert _guard_arguments(parameters) == ["--min-size", repr(parameters.min_size)]
     users = _refined_cube(defect, max_size=2.0, min_size=0.02)[0]
     assert users.min_size == 0.02 and _guard_arguments(users) == ["--min-size", "0.02"]
+
+
+def test_a_default_min_size_follows_a_users_field_where_it_is_finer():
+    """With a user's size field, the native guard is a fiftieth of the field at the element where
+    that is under max_size / 50 (fcm-tet's --min-size-field-fraction), so a field fine at one
+    place does not let refinement run on at every sharp corner of the part."""
+    from freecad_mesher.core.parameters import MeshParameters
+    grid = np.array([[x, y, z] for x in (0, 10) for y in (0, 10) for z in (0, 10)], dtype=float)
+    field = BackgroundSizes(grid, np.zeros((0, 4)), np.where(grid[:, 0] == 0, 0.1, 3.0))
+    parameters = MeshParameters.from_kwargs(max_size=2.0, size_field=field)
+    assert parameters.min_size == pytest.approx(0.1 / 50)
+    assert _guard_arguments(parameters) == ["--min-size", repr(2.0 / 50), "--min-size-field-fraction", repr(1 / 50)]
+    users = MeshParameters.from_kwargs(max_size=2.0, size_field=field, min_size=0.01)
+    assert _guard_arguments(users) == ["--min-size", "0.01"]
 
 
 def _guard_arguments(parameters):
@@ -111,9 +124,9 @@ def test_a_defect_not_refined_says_why():
 
 
 def test_a_refined_run_has_a_time_limit_of_its_own_unless_the_users_ends_sooner():
-    """A refined run may explode (a spot on micron features resolves them), so it gets
-    REFINED_RUN_TIME_FACTOR times the first run's time; a user's time_limit_s that ends sooner
-    stays."""
+    """A refined run may explode (a default min_size follows the finest spot / 50 over the whole
+    part), so it gets REFINED_RUN_TIME_FACTOR times the first run's time; a user's time_limit_s
+    that ends sooner stays."""
     from freecad_mesher.app.pipeline import _with_own_time_limit
     from freecad_mesher.core.parameters import MeshParameters
     assert _with_own_time_limit(MeshParameters.from_kwargs(max_size=2.0), 300.0).time_limit_s == 300.0

@@ -77,10 +77,10 @@ def test_without_retries_the_inverted_elements_are_an_error_that_leaves_the_docu
 
 def test_a_refined_run_that_explodes_stops_and_the_defect_it_refined_is_the_error(doc):
     """SOD_523: 67 nodes of Face15 lie off it (a feature 1.7e-5 mm from it), and other faces miss
-    nodes too; the run refined there resolves the 1 um features at the spots (53k vertices and
-    about 195 s, against 7.7k and 22 s) and, while the guard followed the finest spot over the
-    whole part, every one of them (past 20 minutes). It stops at 5 times the first run's time, and
-    make_mesh raises the node error with why it stayed; the document is left as it was."""
+    nodes too; the run refined there resolves the part's 1 um features everywhere (a default
+    min_size follows the finest spot / 50) and ran past 20 minutes. It now stops at 5 times the
+    first run's time, and make_mesh raises the node error with why it stayed; the document is
+    left as it was."""
     shape = Part.read(f"{IDFLIBS}/SOD_523.stp")
     part = add_part(doc, shape, "SOD_523")
     with pytest.raises(freecad_mesher.NodesOffFaceError) as caught:

@@ -155,9 +155,9 @@ def isotropic_call(folder, local_sizes, parameters, executable):
 
 
 # A refined run may take this many times the first run's time, and at least REFINED_RUN_LEAST_S,
-# unless the user's time_limit_s says otherwise: where a spot sits on micron features the run
-# resolves them (Idflibs SOD_523: 53k vertices and 195 s against 7.7k and 22 s, most of it
-# optimizing them); the user then gets the defect in minutes.
+# unless the user's time_limit_s says otherwise: a default min_size follows the finest spot / 50
+# over the whole part, and such a run can explode (Idflibs MSOP_10: 3.6 GB, over 20 minutes, where
+# its first run took 27 s); the user then gets the defect in minutes.
 REFINED_RUN_TIME_FACTOR = 5
 REFINED_RUN_LEAST_S = 60
 
@@ -326,10 +326,9 @@ def _refined_at(defect, spots, parameters, inventory, local_sizes):
     except ImportError:  # Debian's python3-scipy; FreeCAD's own bundles carry it
         raise _NotRefined("local refinement needs scipy, which this FreeCAD's Python lacks") from None
     # A default min_size follows the field's / 50, as for a user's field. The resistors' markings
-    # need it (0805 and 1206 keep 9 and 6 inverted after two rounds at the finest spot's size).
-    # The native guard is then local (MeshParameters._min_size_arguments): lowered everywhere, it
-    # let the refined run resolve every micron feature of the part (SOD_523: 462k vertices and
-    # going, against 56k).
+    # need it (0805 and 1206 keep 9 and 6 inverted after two rounds at the finest spot's size), and
+    # over the whole part (RefinementSpots.size_field), so the refined run resolves every micron
+    # feature of the part.
     refined = _with_size_field(parameters, field)
     try:
         _check_size(refined, inventory, local_sizes)

@@ -86,7 +86,13 @@ class RefinementSpots:
             points = np.vstack([base.points, points])
             sizes = np.concatenate([np.minimum(base.sizes, self.sizes_at(base.points)), sizes])
         from scipy.spatial import Delaunay  # the max_tets estimate weighs sizes by cell volume
-        return BackgroundSizes(points, Delaunay(points).simplices, sizes, "local refinement size field")
+        # The guard at the finest spot / 50 over the whole part: it resolves the features like the
+        # one refined everywhere, and a guard local to the spots left them half resolved at the
+        # edge of the refined zone (Idflibs TSM_104: 5 tet10 inverted there after one round where
+        # the global guard meshed it; 2512: 69 tets inverted at snapping against 12). Where this
+        # makes a refined run explode (SOD_523) the refined run's time limit stops it.
+        return BackgroundSizes(points, Delaunay(points).simplices, sizes, "local refinement size field",
+                               local_min_size_guard=False)
 
     def describe(self):
         return (f"{self.rounds} round{'s' if self.rounds != 1 else ''} of local refinement at "

@@ -174,8 +174,10 @@ class MeshParameters:
     def _min_size_arguments(self):
         """A default min_size with a size field follows the field where it is finer than the
         other sizes: native's guard is then the smaller of the fraction of those sizes and of the
-        field at the element, so a field refined at a few places lowers it there only."""
-        if self.sampled_size_field is None or not self.min_size_is_default:
+        field at the element, so a field fine at a few places lowers it there only (unless the
+        field asks for its smallest size / 50 everywhere, as local refinement's does)."""
+        field = self.sampled_size_field
+        if field is None or not field.local_min_size_guard or not self.min_size_is_default:
             return ["--min-size", repr(self.min_size)]
         return ["--min-size", repr(self._finest_size_without_field * MIN_SIZE_FRACTION),
                 "--min-size-field-fraction", repr(MIN_SIZE_FRACTION)]

@@ -71,10 +71,15 @@ class CallableSizes(SizeField):
 
 
 class BackgroundSizes(SizeField):
-    """Sizes (mm) at the vertices of a background tet mesh."""
+    """Sizes (mm) at the vertices of a background tet mesh.
 
-    def __init__(self, points, tetrahedra, sizes, source="size field", path=None):
+    local_min_size_guard: whether a default min_size guards each element at a fiftieth of this
+    field there (where it is finer than the other sizes), or at a fiftieth of its smallest size
+    everywhere (MeshParameters._min_size_arguments)."""
+
+    def __init__(self, points, tetrahedra, sizes, source="size field", path=None, local_min_size_guard=True):
         self.path = path  # the .sol file it was read from, which a document can keep
+        self.local_min_size_guard = local_min_size_guard
         self.points = np.asarray(points, dtype=float).reshape(-1, 3)
         self.tetrahedra = np.asarray(tetrahedra, dtype=np.int64).reshape(-1, 4)
         self.sizes = np.asarray(sizes, dtype=float).reshape(-1)

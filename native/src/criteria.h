@@ -55,9 +55,10 @@ class SizeField {
 // The min_size guard: no element with an edge under it is refined and no point closer than it to
 // a vertex is inserted, so that refinement ends at small input angles. It is min_size, or with a
 // field fraction F > 0 the smaller of min_size and F times the background field at the element:
-// a field refined at a few places (the Python side's local refinement) then lowers the guard
-// there only. A guard lowered everywhere let refinement run on at every sharp corner of the part
-// (Idflibs' capacitor, MSOP_10, SOD_523: refined runs 5 times slower than the first, unfinished).
+// a field fine at a few places then lowers the guard there only. Lowered everywhere, the guard
+// lets refinement run on at every sharp corner of the part (a 3-degree wedge with one 0.05 mm
+// spot: unfinished after 300 s, against 1.7 s; Idflibs SOD_523 refined at two spots: 462k
+// vertices and growing, against 56k).
 class MinSizeGuard {
  public:
   MinSizeGuard(double min_size, double field_fraction, const SizeField& sizes);
