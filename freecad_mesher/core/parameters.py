@@ -121,7 +121,7 @@ class MeshParameters:
 
     @property
     def min_size_is_default(self):
-        """Whether min_size is the default a fraction of finest_size (given None, or that value)."""
+        """Whether min_size is its default, MIN_SIZE_FRACTION of finest_size (given as None or as that value)."""
         return self.min_size == self.finest_size * MIN_SIZE_FRACTION
 
     @property
@@ -169,7 +169,6 @@ class MeshParameters:
             # Vertices are about a sixth of the tets in a Delaunay tet mesh; keep a margin.
             "--max-vertices", str(max(1000, self.max_tets // 3)),
         ]
-
 
     def _min_size_arguments(self):
         """A default min_size with a size field follows the field where it is finer than the
