@@ -45,7 +45,7 @@ class CadSupports:
         kind, number = support
         if kind == "Edge":
             return np.array(project_onto_edge(self._inventory.edge(number), point))
-        return np.array(project_onto_face(self._inventory.face(number), point))
+        return np.array(project_onto_face(self._inventory.face(number), self._inventory.surface(number), point))
 
     def mid_node(self, key, first, second):
         """The mid-node of CAD edge `key` between corner positions `first` and `second`."""

@@ -39,9 +39,18 @@ class BrepInventory:
     source: object = None  # the user's shape; numbers in references and groups are its own
     # entity kind -> {number in `shape` -> numbers in `source`}; absent when shape is source
     source_numbers: dict = field(default_factory=dict)
+    # face number -> its Surface: FreeCAD builds that object anew on each access (about 180 us
+    # for a plane, against 2 us to project a point onto it), and snapping projects every node
+    _surfaces: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def face(self, number):
         return self.faces[number - 1]
+
+    def surface(self, number):
+        found = self._surfaces.get(number)
+        if found is None:
+            found = self._surfaces[number] = self.face(number).Surface
+        return found
 
     def edge(self, number):
         return self.edges[number - 1]

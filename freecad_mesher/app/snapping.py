@@ -45,7 +45,8 @@ def snapped_vertices(mesh, location, inventory):
             points[index])
     for index in np.flatnonzero((location.corner == 0) & (location.crease == 0) & (location.patch > 0)):
         points[index] = _closest(
-            [project_onto_face(inventory.face(f), points[index]) for f in patches_of_vertex[index]],
+            [project_onto_face(inventory.face(f), inventory.surface(f), points[index])
+             for f in patches_of_vertex[index]],
             points[index])
     return points
 
@@ -55,11 +56,12 @@ def project_onto_edge(edge, point):
     return _vector_tuple(edge.valueAt(edge_parameter(edge, vector)))
 
 
-def project_onto_face(face, point):
+def project_onto_face(face, surface, point):
+    """The point of `face`'s `surface` (its Surface, fetched once) nearest `point`."""
     vector = FreeCAD.Vector(*point)
     try:
-        u, v = face.Surface.parameter(vector)
-        return _vector_tuple(face.Surface.value(u, v))
+        u, v = surface.parameter(vector)
+        return _vector_tuple(surface.value(u, v))
     except Part.OCCError:
         # Projection onto the underlying surface failed (rare, e.g. degenerate patches):
         # the exact distance computation to the bounded face still gives the foot point.
