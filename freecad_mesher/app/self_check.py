@@ -7,6 +7,7 @@ import Part
 from ..core.errors import MeshingError, NodesOffFaceError
 from ..core.quality import signed_volumes
 from ..core.second_order import tet10_volumes
+from .planar_face_nodes import nodes_surely_on_plane
 from .volume_mesh import TO_NATIVE_TET10
 
 # A straight-sided (1st order) mesh cuts the chords of curved faces; curved tet10 follow them.
@@ -54,9 +55,10 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
 
     Asked of FemMeshes holding a face's nodes only, a few hundred at a time: its test is per node
     (inside the face's box, then a BRepExtrema distance under the face's tolerance), so the answer
-    is the full mesh's, while each call holds Python's lock for well under a second (about 1 ms a
-    node: 6.8 s for the 13 faces of the bracket at 4 mm) and a GUI run's worker thread lets the
-    panel update in between.
+    is the full mesh's, while each call holds Python's lock for well under a second (0.07-0.4 ms
+    a node, more on faces with many edges) and a GUI run's worker thread lets the panel update in
+    between. On a plane, the nodes its geometry alone shows to be found are not asked
+    (planar_face_nodes.py): 9 in 10 of them on the bracket's large planes.
 
     The error (NodesOffFaceError, with the nodes and their distances as its refinement spots)
     names the first face missing nodes, says how far off they are, and counts the faces after it
@@ -76,9 +78,11 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
         expected = volume_mesh.nodes_of_patches(patches)
         if not len(expected):
             continue
-        found = set()
-        for start in range(0, len(expected), _NODES_PER_SEARCH):
-            chunk = expected[start:start + _NODES_PER_SEARCH]
+        surely = nodes_surely_on_plane(face, volume_mesh.nodes[expected])
+        found = set() if surely is None else set((expected[surely] + 1).tolist())
+        searched = expected if surely is None else expected[~surely]
+        for start in range(0, len(searched), _NODES_PER_SEARCH):
+            chunk = searched[start:start + _NODES_PER_SEARCH]
             probe = Fem.FemMesh()
             for node, (x, y, z) in zip(chunk.tolist(), volume_mesh.nodes[chunk].tolist()):
                 probe.addNode(x, y, z, node + 1)
