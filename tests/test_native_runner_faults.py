@@ -160,6 +160,7 @@ CANCEL_MOMENTS = [
     "inventory",  # before the native mesher starts
     "refine",  # the native mesher's Delaunay refinement
     "snapping",  # the Python stages after it
+    "check",  # the node check, face by face
 ]
 
 
@@ -172,6 +173,31 @@ def test_cancel_at_any_moment_leaves_the_document_unchanged(doc, moment):
         freecad_mesher.make_mesh(doc, part, max_size=1.0, element_order="2nd",
                                  progress=stop_at(moment, lambda: cancelled.append(True)),
                                  should_cancel=lambda: bool(cancelled))
+    assert [o.Name for o in doc.Objects] == before
+
+
+def test_a_cancel_during_the_node_check_stops_it_at_the_next_face(doc):
+    part = cylinder_part(doc)
+    checked, cancelled = [], []
+
+    def progress(phase, done, total, text):
+        if phase == "check":
+            checked.append(text)
+            cancelled.append(True)
+    with pytest.raises(MeshingCancelledError, match="cancelled"):
+        freecad_mesher.make_mesh(doc, part, max_size=1.0, element_order="1st", progress=progress,
+                                 should_cancel=lambda: bool(cancelled))
+    assert checked == ["nodes FreeCAD finds on Face1"]  # of the cylinder's 3 faces
+
+
+def test_the_time_limit_covers_the_python_stages_after_the_mesher(doc):
+    """The mesher finishes well within the limit; the progress callback then holds the snapping
+    stage past it, and the next stage stops."""
+    part = cylinder_part(doc)
+    before = [o.Name for o in doc.Objects]
+    with pytest.raises(MeshingLimitError, match="^meshing did not finish within time_limit_s = 5 s"):
+        freecad_mesher.make_mesh(doc, part, max_size=1.0, element_order="2nd", time_limit_s=5,
+                                 progress=stop_at("snapping", lambda: time.sleep(5)))
     assert [o.Name for o in doc.Objects] == before
 
 

@@ -154,10 +154,11 @@ def isotropic_call(folder, local_sizes, parameters, executable):
     return NativeCall(TETRAHEDRAL_PROGRAM, arguments, executable)
 
 
-# A refined run may take this many times the first run's time, and at least REFINED_RUN_LEAST_S,
-# unless the user's time_limit_s says otherwise: a default min_size follows the finest spot / 50
-# over the whole part, and such a run can explode (Idflibs MSOP_10: 3.6 GB, over 20 minutes, where
-# its first run took 27 s); the user then gets the defect in minutes.
+# A refined attempt (its native run and the Python stages after it) may take this many times the
+# first attempt's time, and at least REFINED_RUN_LEAST_S, unless the user's time_limit_s says
+# otherwise: a default min_size follows the finest spot / 50 over the whole part, and such a run
+# can explode (Idflibs MSOP_10: 3.6 GB, over 20 minutes, where its first run took 27 s); the user
+# then gets the defect in minutes.
 REFINED_RUN_TIME_FACTOR = 5
 REFINED_RUN_LEAST_S = 60
 
@@ -166,12 +167,33 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
              check_face_nodes):
     """Mesh, snap, curve and check; where the mesh fails a check at known places (elements inside
     out on the CAD, nodes off their face), mesh the part again refined there, up to
-    parameters.local_refinement_retries times. The time limit counts from the first run."""
+    parameters.local_refinement_retries times. The time limit counts from the first run and
+    covers the stages after each run as well as the run."""
     started = time.monotonic()
     spots = RefinementSpots()
     attempt_parameters = parameters
     defects_per_run = []
     retries = parameters.local_refinement_retries
+
+    def checkpoint():
+        """Between the Python stages (and the faces of the node check): stop when cancelled or
+        past the attempt's time limit."""
+        _stop_if_cancelled(should_cancel)
+        limit = attempt_parameters.time_limit_s
+        if limit is not None and time.monotonic() - started > limit:
+            raise MeshingLimitError(f"meshing did not finish within time_limit_s = {limit:g} s; "
+                                    f"raise the limit or choose a larger max_size")
+
+    def refinement_stopped(limit_error):
+        """The defect being refined is what the user needs; the limit says why it stays."""
+        own_limit_reached = (attempt_parameters.time_limit_s != parameters.time_limit_s
+                             and time.monotonic() - started >= attempt_parameters.time_limit_s)
+        stopped = (f"it did not finish within {refined_run_s:.0f} s ({REFINED_RUN_TIME_FACTOR:g} times the "
+                   f"first attempt's {first_attempt_s:.0f} s, at least {REFINED_RUN_LEAST_S:g}); set "
+                   f"time_limit_s to let it run longer" if own_limit_reached else str(limit_error))
+        return _final_error(failure, RefinementSpots(), [f"meshing again with {spots.describe()} stopped: {stopped}"],
+                            stats, inventory, parameters.min_size)
+
     while True:
         try:
             native_mesh, stats = _native_runs(folder, inventory, surface, native_call, local_sizes,
@@ -179,34 +201,33 @@ def _mesh_in(folder, inventory, surface, native_call, local_sizes, parameters, r
         except MeshingLimitError as error:
             if not spots.rounds:
                 raise
-            # The defect being refined is what the user needs; the limit says why it stays.
-            own_limit_reached = (attempt_parameters.time_limit_s != parameters.time_limit_s
-                                 and time.monotonic() - started >= attempt_parameters.time_limit_s)
-            stopped = (f"it did not finish within {refined_run_s:.0f} s ({REFINED_RUN_TIME_FACTOR:g} times the "
-                       f"first run's {first_run_s:.0f} s, at least {REFINED_RUN_LEAST_S:g}); set time_limit_s to "
-                       f"let it run longer" if own_limit_reached else str(error))
-            raise _final_error(failure, RefinementSpots(), [f"meshing again with {spots.describe()} stopped: {stopped}"],
-                               stats, inventory, parameters.min_size) from None
-        if not spots.rounds:
-            first_run_s = time.monotonic() - started
-        _stop_if_cancelled(should_cancel)
-        report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
-        stats["tessellation_deflection"] = surface.deflection
-        stats["psc_triangles"] = len(surface.triangles)
+            raise refinement_stopped(error) from None
         try:
-            volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats)
+            checkpoint()
+            report("snapping", 0, 1, "snapping boundary nodes onto the CAD")
+            stats["tessellation_deflection"] = surface.deflection
+            stats["psc_triangles"] = len(surface.triangles)
+            volume_mesh = build_volume_mesh(native_mesh, inventory, parameters.element_order, stats, checkpoint)
             volume_mesh.inventory = inventory
             per_solid = check_volume_mesh(volume_mesh, inventory)
             if check_face_nodes:
-                check_constraint_nodes(volume_mesh, report, attempt_parameters.min_size)
+                check_constraint_nodes(volume_mesh, report, attempt_parameters.min_size, checkpoint)
             break
+        except MeshingCancelledError:
+            raise
+        except MeshingLimitError as error:
+            if not spots.rounds:
+                raise
+            raise refinement_stopped(error) from None
         except LocalDefectError as error:
+            if not spots.rounds:
+                first_attempt_s = time.monotonic() - started
             defects_per_run.append(f"{len(error.sizes)} {error.defect}")
             failure, why_not = error, []
             if spots.rounds < retries:
                 try:
                     attempt_parameters, spots = _refined_at(error, spots, parameters, inventory, local_sizes)
-                    refined_run_s = max(REFINED_RUN_LEAST_S, REFINED_RUN_TIME_FACTOR * first_run_s)
+                    refined_run_s = max(REFINED_RUN_LEAST_S, REFINED_RUN_TIME_FACTOR * first_attempt_s)
                     attempt_parameters = _with_own_time_limit(
                         attempt_parameters, time.monotonic() - started + refined_run_s)
                     report("refinement", spots.rounds, retries,

@@ -49,7 +49,7 @@ def check_volume_mesh(volume_mesh, inventory):
     return per_solid
 
 
-def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
+def check_constraint_nodes(volume_mesh, progress=None, min_size=None, checkpoint=lambda: None):
     """FreeCAD's own getNodesByFace, the search constraints use, must find every node of each of
     the user's faces (a face split where another solid touches it has the nodes of its parts).
 
@@ -62,7 +62,8 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
 
     The error (NodesOffFaceError, with the nodes and their distances as its refinement spots)
     names the first face missing nodes, says how far off they are, and counts the faces after it
-    that miss nodes too. Nodes off their face by more than its tolerance lie on geometry the
+    that miss nodes too. checkpoint() is called before each face, to stop a cancelled or overdue
+    run. Nodes off their face by more than its tolerance lie on geometry the
     surface mesh joined to the face; the error says when that is closer than min_size (the
     mesher's smallest element). A smaller min_size is no sure cure: where a face meets another at
     a tangency the gap shrinks to zero (Idflibs' EPL22 inductor at min_size 0.005 mm: nodes 8e-5
@@ -74,6 +75,7 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None):
     for number, face in enumerate(faces, start=1):
         if progress is not None:
             progress("check", number - 1, len(faces), f"nodes FreeCAD finds on Face{number}")
+        checkpoint()
         patches = inventory.meshed_numbers("Face", number)
         expected = volume_mesh.nodes_of_patches(patches)
         if not len(expected):

@@ -47,15 +47,17 @@ class VolumeMesh:
         return np.flatnonzero(np.isin(self.volume_solids, list(solids)))
 
 
-def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
+def build_volume_mesh(native_mesh, inventory, element_order, native_stats, checkpoint=lambda: None):
+    """checkpoint() is called between the stages, to stop a cancelled or overdue run."""
     crease_edges = {edge_key(a, b) for a, b in native_mesh.edges.tolist()}
     curved_patches = {n for n in set(native_mesh.triangle_refs.tolist())
-                      if inventory.face(n).Surface.__class__.__name__ != "Plane"}
+                      if inventory.surface(n).__class__.__name__ != "Plane"}
     native_caps = cap_count(native_mesh.tetrahedra, native_mesh.triangles, native_mesh.triangle_refs, curved_patches)
     native_mesh = _without_caps(native_mesh, native_stats, "flat_caps_removed", flat_caps_removed,
                                 native_mesh.vertices, crease_edges)
     location = locate_boundary_vertices(native_mesh)
     points = snapped_vertices(native_mesh, location, inventory)
+    checkpoint()
     smallest_native_angle = float(dihedral_angles(np.asarray(native_mesh.vertices, dtype=float),
                                                   native_mesh.tetrahedra).min())
     native_mesh = _without_caps(native_mesh, native_stats, "poor_caps_removed", poor_caps_removed,
@@ -70,30 +72,34 @@ def build_volume_mesh(native_mesh, inventory, element_order, native_stats):
     interior = (location.corner == 0) & (location.crease == 0) & (location.patch == 0)
     points, repaired, angles = repaired_interior(points, tets, interior, smallest_native_angle)
     native_stats["snap_repair_vertices"] = repaired
+    checkpoint()
     if element_order == "1st":
         volume_mesh = VolumeMesh(points, tets[:, _TO_SMESH_TET4], native_mesh.triangles, native_mesh.triangle_refs,
                                  native_mesh.tetrahedron_refs, quality_report(points, tets, angles), native_stats)
     else:
-        volume_mesh = _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats)
+        volume_mesh = _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats,
+                                         checkpoint)
     if "boundary_caps" in native_stats:  # the caps left: the mesher's count, as the swaps changed it
         left = cap_count(volume_mesh.volumes[:, :4], volume_mesh.faces[:, :3], volume_mesh.face_patches, curved_patches)
         native_stats["boundary_caps_left"] = max(0, int(native_stats["boundary_caps"]) - native_caps + left)
     return volume_mesh
 
 
-def _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats):
+def _second_order_mesh(points, angles, native_mesh, location, inventory, crease_edges, native_stats, checkpoint):
     """The curved tet10 mesh: first without the caps that would invert once curved (their two
     boundary triangles swap diagonals, core/boundary_caps.py), then _valid_tet10."""
     supports = CadSupports(native_mesh, location, inventory)
     curved_of_edge = _curved_mid_nodes(points, supports, {})
+    checkpoint()
     without_caps = _without_caps(native_mesh, native_stats, "curved_caps_removed", caps_removed, points,
                                  crease_edges, _inverts_when_curved(curved_of_edge))
     if without_caps is not native_mesh:
         native_mesh, angles = without_caps, None
         supports = CadSupports(native_mesh, location, inventory)
         curved_of_edge = _curved_mid_nodes(points, supports, curved_of_edge)
+        checkpoint()
     points, tets, solids, tet10, mid_nodes, edge_index, removals, corners_slid, mids_slid = _valid_tet10(
-        points, native_mesh.tetrahedra, native_mesh.tetrahedron_refs, supports, curved_of_edge, native_mesh)
+        points, native_mesh.tetrahedra, native_mesh.tetrahedron_refs, supports, curved_of_edge, native_mesh, checkpoint)
     native_stats["tet10_edge_removals"] = removals
     native_stats["tet10_corners_slid"] = corners_slid
     native_stats["tet10_mid_nodes_slid"] = mids_slid
@@ -148,7 +154,7 @@ def _inverts_when_curved(curved_of_edge):
     return inverts
 
 
-def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
+def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh, checkpoint):
     """Mid-nodes for the tets such that no tet10 inverts: CAD mid-nodes curved, free ones
     untangled, where that is not enough the interior edges under the inverted elements removed,
     then corners and at last CAD mid-nodes slid along the CAD (tet10_sliding.py), each slide
@@ -167,6 +173,7 @@ def _valid_tet10(points, tets, solids, supports, curved_of_edge, native_mesh):
     slid = {}
     removals, removal_rounds = 0, 0
     while True:
+        checkpoint()
         edges, edge_of_tet = tet_edges(tets)
         edge_index = {edge: i for i, edge in enumerate(map(tuple, edges.tolist()))}
         curved = 0.5 * (points[edges[:, 0]] + points[edges[:, 1]])
