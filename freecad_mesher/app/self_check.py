@@ -7,7 +7,7 @@ import Part
 from ..core.errors import MeshingError, NodesOffFaceError
 from ..core.quality import signed_volumes
 from ..core.second_order import tet10_volumes
-from .planar_face_nodes import nodes_surely_on_plane
+from .sure_face_nodes import nodes_surely_found
 from .volume_mesh import TO_NATIVE_TET10
 
 # A straight-sided (1st order) mesh cuts the chords of curved faces; curved tet10 follow them.
@@ -57,8 +57,8 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None, checkpoint
     (inside the face's box, then a BRepExtrema distance under the face's tolerance), so the answer
     is the full mesh's, while each call holds Python's lock for well under a second (0.07-0.4 ms
     a node, more on faces with many edges) and a GUI run's worker thread lets the panel update in
-    between. On a plane, the nodes its geometry alone shows to be found are not asked
-    (planar_face_nodes.py): 9 in 10 of them on the bracket's large planes.
+    between. The nodes that geometry alone shows to be found (on the face's vertices and edges,
+    and inside a plane's wires) are not asked (sure_face_nodes.py).
 
     The error (NodesOffFaceError, with the nodes and their distances as its refinement spots)
     names the first face missing nodes, says how far off they are, and counts the faces after it
@@ -80,9 +80,9 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None, checkpoint
         expected = volume_mesh.nodes_of_patches(patches)
         if not len(expected):
             continue
-        surely = nodes_surely_on_plane(face, volume_mesh.nodes[expected])
-        found = set() if surely is None else set((expected[surely] + 1).tolist())
-        searched = expected if surely is None else expected[~surely]
+        surely = nodes_surely_found(face, face.Surface, volume_mesh.nodes[expected])
+        found = set((expected[surely] + 1).tolist())
+        searched = expected[~surely]
         for start in range(0, len(searched), _NODES_PER_SEARCH):
             chunk = searched[start:start + _NODES_PER_SEARCH]
             probe = Fem.FemMesh()
