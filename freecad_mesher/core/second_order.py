@@ -48,7 +48,10 @@ def tet10_jacobians(nodes, samples=None):
     determinants = np.empty((len(nodes), len(gradients)))
     for start in range(0, len(nodes), _CHUNK):  # (chunk, samples, 3, 3) Jacobians at a time
         chunk = nodes[start:start + _CHUNK]
-        determinants[start:start + len(chunk)] = np.linalg.det(np.einsum("nak,sal->nskl", chunk, gradients))
+        # J[n, s, k, l] = sum over nodes a of x[n, a, k] dN_a/dxi_l at sample s: one BLAS product
+        # (einsum's plain loop took 3 times as long on the bracket).
+        jacobians = np.tensordot(chunk, gradients, axes=([1], [1])).transpose(0, 2, 1, 3)
+        determinants[start:start + len(chunk)] = np.linalg.det(jacobians)
     return determinants
 
 
