@@ -7,9 +7,9 @@ by the reach are measured.
 """
 import numpy as np
 
-# Point-segment pairs compared at once: bounds the temporary arrays (8 bytes and a few arrays
-# each) to some tens of MB.
-_PAIRS_PER_BLOCK = 2_000_000
+# Point-segment pairs compared at once: bounds the temporary arrays (a few arrays of up to 3
+# doubles a pair) to about 50 MB.
+_PAIRS_PER_BLOCK = 500_000
 
 
 def inside_clear_of_border(points, segments, band):
