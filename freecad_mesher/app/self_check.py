@@ -58,12 +58,12 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None, checkpoint
     is the full mesh's, while each call holds Python's lock for well under a second (0.07-0.4 ms
     a node, more on faces with many edges) and a GUI run's worker thread lets the panel update in
     between. The nodes that geometry alone shows to be found (on the face's vertices and edges,
-    and inside a plane's wires) are not asked (sure_face_nodes.py).
+    and inside a plane's wires) are not asked (sure_face_nodes.py). checkpoint() is called before
+    each face, to stop a cancelled or overdue run.
 
     The error (NodesOffFaceError, with the nodes and their distances as its refinement spots)
     names the first face missing nodes, says how far off they are, and counts the faces after it
-    that miss nodes too. checkpoint() is called before each face, to stop a cancelled or overdue
-    run. Nodes off their face by more than its tolerance lie on geometry the
+    that miss nodes too. Nodes off their face by more than its tolerance lie on geometry the
     surface mesh joined to the face; the error says when that is closer than min_size (the
     mesher's smallest element). A smaller min_size is no sure cure: where a face meets another at
     a tangency the gap shrinks to zero (Idflibs' EPL22 inductor at min_size 0.005 mm: nodes 8e-5
