@@ -217,7 +217,9 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
 
     driver.step("mesh group on the top face")
     dead, since = dead_wrappers(), time.monotonic()
-    while dead and time.monotonic() - since < 3:  # one a finishing job still holds goes with it
+    # One a finishing job still holds goes with it; on a loaded CI machine that took over 3 s
+    # (QAbstractSpinBox wrappers, once in 4 clean-clone runs).
+    while dead and time.monotonic() - since < 15:
         driver.spin(0.1)
         dead = dead_wrappers()
     driver.check("no wrapper of a deleted widget outlives the closed panels (FEM's next panel could get one)",
