@@ -85,7 +85,7 @@ def _points_on_and_around(face, rng, count):
 
 
 def _check_against_freecad(face, points):
-    sure = nodes_surely_found(face, face.Surface, points)
+    sure = nodes_surely_found(face, points)
     found = _found_by_freecad(face, points)
     assert not (sure & ~found).any(), "called sure a node FreeCAD's search misses"
     return sure

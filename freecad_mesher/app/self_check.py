@@ -80,7 +80,7 @@ def check_constraint_nodes(volume_mesh, progress=None, min_size=None, checkpoint
         expected = volume_mesh.nodes_of_patches(patches)
         if not len(expected):
             continue
-        surely = nodes_surely_found(face, face.Surface, volume_mesh.nodes[expected])
+        surely = nodes_surely_found(face, volume_mesh.nodes[expected])
         found = set((expected[surely] + 1).tolist())
         searched = expected[~surely]
         for start in range(0, len(searched), _NODES_PER_SEARCH):

@@ -25,17 +25,18 @@ from ..core.polylines import inside_clear_of_border, near_polyline
 _EDGE_DEFLECTION = 1e-4
 
 
-def nodes_surely_found(face, surface, points):
+def nodes_surely_found(face, points):
     """A boolean mask over points (n, 3): True where getNodesByFace(face) certainly finds the
-    node. `surface` is face.Surface, fetched once."""
+    node."""
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     close = 0.25 * face.Tolerance
     deflection = _EDGE_DEFLECTION * face.BoundBox.DiagonalLength
     edges = [edge for edge in face.Edges if not edge.Degenerated]
     polylines = [_closed_polyline(edge, deflection) for edge in edges]
     sure = np.zeros(len(points), dtype=bool)
+    surface = face.Surface
     if surface.__class__.__name__ == "Plane" and polylines:
-        sure = _inside_plane(face, surface, points, polylines, deflection)
+        sure = _inside_plane(face, surface, points, polylines, deflection, close)
     for vertex in face.Vertexes:
         sure |= np.linalg.norm(points - np.array(tuple(vertex.Point)), axis=1) <= close
     for edge, polyline in zip(edges, polylines):
@@ -68,14 +69,14 @@ def _on_edge(edge, points, close):
     return result
 
 
-def _inside_plane(face, plane, points, polylines, deflection):
+def _inside_plane(face, plane, points, polylines, deflection, close):
     origin = np.array(plane.Position, dtype=float)
     normal = np.array(plane.Axis, dtype=float)
     normal /= np.linalg.norm(normal)
     first_axis = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
     first_axis /= np.linalg.norm(first_axis)
     axes = (first_axis, np.cross(normal, first_axis))
-    on_plane = np.abs(_along(points - origin, normal)) <= 0.25 * face.Tolerance
+    on_plane = np.abs(_along(points - origin, normal)) <= close
     segments = [_in_plane(polyline - origin, axes) for polyline in polylines]
     # The region the polylines bound differs from the face's (bounded by its edges' curves on the
     # plane, each within its tolerance of the 3D curve) only within this band of them.
