@@ -42,6 +42,19 @@ def test_the_tet10_of_a_package_with_leads_bent_on_small_radii_are_valid():
     assert tet10_jacobians(nodes).min() > 0  # mesh_shape checks it too; asserted here on its own
 
 
+def test_a_chamfer_ending_in_a_cusp_keeps_its_triangles_and_nodes_on_its_own_face(doc):
+    """EPL22_6_16: its chamfer Face16 ends in cusps between its line edge with the side Face7 and
+    an ellipse tangent to that line. Triangles lying in a cusp's thin tip had their duals cross
+    Face7 and took its label, which left 28 nodes of Face7 0.0025-0.022 mm off it, under min_size,
+    at the first attempt and after local refinement. They now take the one face that holds their three vertices, and the part
+    meshes at the first attempt with every node found on its face (make_mesh's check)."""
+    shape = Part.read(f"{IDFLIBS}/EPL22_6_16.stp")
+    mesh = freecad_mesher.make_mesh(doc, add_part(doc, shape, "EPL22"), max_size=shape.BoundBox.DiagonalLength / 15)
+    stats = json.loads(mesh.MeshStatistics)["native"]
+    assert stats["triangles_relabelled"] > 0 and stats["topology_violations"] == 0
+    assert "local_refinement_retries" not in stats
+
+
 def _resistor_0805():
     shape = Part.read(f"{IDFLIBS}/0805_SMD.stp")
     return shape, shape.BoundBox.DiagonalLength / 15

@@ -31,6 +31,38 @@ void sort_records(std::vector<int>& indices, std::vector<int>& refs) {
   }
 }
 
+bool separates(const Psc& psc, int patch, int subdomain, int other) {
+  auto sides = psc.patch_sides.find(patch);
+  return sides != psc.patch_sides.end() &&
+         std::minmax(sides->second.inner, sides->second.outer) == std::minmax(subdomain, other);
+}
+
+// The one patch that holds the three vertices of a boundary triangle and separates its two
+// subdomains, or -1 if none or several do. At a face's cusp (Idflibs EPL22: a chamfer plane
+// between a line and an ellipse tangent to it) a triangle lying in the face has its circumcenter
+// outside the thin tip, and its dual crosses the neighbouring face instead; refinement cannot
+// take such a triangle out below min_size, and labelled by the crossing it would leave a node
+// off that face (constraints on it would miss the node).
+int patch_holding(const RestrictedDelaunay& rd, const std::array<VertexHandle, 3>& f, int subdomain, int other) {
+  const Psc& psc = rd.domain().psc();
+  const VertexInfo& first = f[0]->info();
+  std::vector<int> candidates;
+  if (first.dimension == VertexDimension::patch)
+    candidates = {first.feature};
+  else if (first.dimension == VertexDimension::crease)
+    candidates = psc.patches_of_crease(first.feature);
+  else if (first.dimension == VertexDimension::corner)
+    candidates = psc.patches_of_vertex(first.feature);
+  int found = -1;
+  for (int patch : candidates) {
+    if (!rd.vertex_on_patch(f[1], patch) || !rd.vertex_on_patch(f[2], patch) || !separates(psc, patch, subdomain, other))
+      continue;
+    if (found != -1) return -1;
+    found = patch;
+  }
+  return found;
+}
+
 }  // namespace
 
 MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtection& protection, Statistics& statistics) {
@@ -57,7 +89,7 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   auto index = [&](VertexHandle v) { return index_of.at(v->info().id); };
 
   long far_cells_inside = 0, unrestricted_boundary = 0, topology_violations = 0;
-  long interface_triangles = 0, wrong_subdomain_triangles = 0;
+  long interface_triangles = 0, wrong_subdomain_triangles = 0, relabelled_triangles = 0;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) {
     if (c->info().inside && c->info().has_far_vertex) ++far_cells_inside;
     if (!is_output_cell(c)) continue;
@@ -89,12 +121,17 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
         out.triangles.push_back(index(vh));
         on_patch = on_patch && rd.vertex_on_patch(vh, patch);
       }
-      // The patch must separate exactly these two subdomains.
-      auto sides = psc.patch_sides.find(patch);
-      bool right_sides = sides != psc.patch_sides.end() &&
-                         std::minmax(sides->second.inner, sides->second.outer) == std::minmax(subdomain, other);
+      if (!on_patch) {
+        int holding = patch_holding(rd, f, subdomain, other);
+        if (holding != -1) {
+          patch = holding;
+          on_patch = true;
+          ++relabelled_triangles;
+        }
+      }
       topology_violations += !on_patch;
-      wrong_subdomain_triangles += !right_sides;
+      // The patch must separate exactly these two subdomains.
+      wrong_subdomain_triangles += !separates(psc, patch, subdomain, other);
       out.triangle_refs.push_back(patch);
     }
   }
@@ -123,6 +160,7 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   statistics.set("crease_edges", static_cast<double>(out.edge_count()));
   statistics.set("corners", static_cast<double>(out.corners.size()));
   statistics.set("topology_violations", static_cast<double>(topology_violations));
+  statistics.set("triangles_relabelled", static_cast<double>(relabelled_triangles));
   statistics.set("boundary_facets_not_restricted", static_cast<double>(unrestricted_boundary));
   statistics.set("interface_triangles", static_cast<double>(interface_triangles));
   statistics.set("subdomain_violations", static_cast<double>(wrong_subdomain_triangles));

@@ -17,8 +17,8 @@ import freecad_mesher
 from PySide import QtCore, QtGui
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(os.environ["FCM_GUI_DRIVER"])))
-from driver_support import (Driver, child, child_processes, dead_wrappers, descendants,  # noqa: E402
-                            double_click_tree_item, find_widget, task_button)
+from driver_support import (Driver, child, child_processes, dead_wrapper_holders, dead_wrappers,  # noqa: E402
+                            descendants, double_click_tree_item, find_widget, task_button)
 
 Buttons = QtGui.QDialogButtonBox
 PANEL = "MeshInterleavedPanel"
@@ -223,7 +223,7 @@ def check_region_and_group(driver, window, document, box, mesh, counts):
         driver.spin(0.1)
         dead = dead_wrappers()
     driver.check("no wrapper of a deleted widget outlives the closed panels (FEM's next panel could get one)",
-                 not dead, dead)
+                 not dead, dead_wrapper_holders() if dead else dead)
     FreeCADGui.Selection.clearSelection()
     FreeCADGui.Selection.addSelection(document.Name, box.Name, top)
     toolbar_action(window, "FEM Mesher", "Mesh group").trigger()

@@ -141,10 +141,35 @@ def descendants(root, widget_class=QtGui.QWidget, object_name=None):
 
 def dead_wrappers():
     """Class names of the Python wrappers still alive whose Qt object is gone (see descendants)."""
+    return sorted(type(o).__name__ for o in _dead_wrapper_objects())
+
+
+def dead_wrapper_holders():
+    """What keeps each dead wrapper alive, two referrers deep: for a failing check to name the
+    holder (a frame by its function and line, a dict by the type of the object owning it)."""
+    def describe(o):
+        if isinstance(o, type(describe.__code__)):
+            return f"code {o.co_name}"
+        if hasattr(o, "f_code"):
+            return f"frame {o.f_code.co_name}:{o.f_lineno}"
+        return type(o).__name__
+
+    dead = _dead_wrapper_objects()
+    holders = []
+    for wrapper in dead:
+        level1 = [r for r in gc.get_referrers(wrapper) if r is not dead]
+        chains = []
+        for r in level1:
+            owners = [describe(o) for o in gc.get_referrers(r) if o is not level1 and o is not dead][:4]
+            chains.append(f"{describe(r)} <- {owners}")
+        holders.append(f"{type(wrapper).__name__} held by {chains}")
+    return holders
+
+
+def _dead_wrapper_objects():
     QtCore.QCoreApplication.sendPostedEvents(None, QtCore.QEvent.DeferredDelete)
     gc.collect()
-    return sorted(type(o).__name__ for o in gc.get_objects()
-                  if isinstance(o, QtCore.QObject) and not shiboken.isValid(o))
+    return [o for o in gc.get_objects() if isinstance(o, QtCore.QObject) and not shiboken.isValid(o)]
 
 
 def child(root, widget_class=QtGui.QWidget, object_name=None):
