@@ -28,6 +28,7 @@ add_library(fcm_mesher STATIC
   src/independent_set.cpp
   src/refinement.cpp
   src/volume_extraction.cpp
+  src/boundary_conformity.cpp
   src/flips.cpp
   src/quality.cpp
   src/second_order_check.cpp

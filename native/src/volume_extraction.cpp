@@ -5,12 +5,11 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "boundary_conformity.h"
 #include "flips.h"
 
 namespace fcm {
 namespace {
-
-bool is_output_cell(CellHandle c) { return c->info().inside && !c->info().has_far_vertex; }
 
 double orientation_sign(const Point& a, const Point& b, const Point& c, const Point& d) {
   return CGAL::scalar_product(CGAL::cross_product(b - a, c - a), d - a);
@@ -31,48 +30,17 @@ void sort_records(std::vector<int>& indices, std::vector<int>& refs) {
   }
 }
 
-bool separates(const Psc& psc, int patch, int subdomain, int other) {
-  auto sides = psc.patch_sides.find(patch);
-  return sides != psc.patch_sides.end() &&
-         std::minmax(sides->second.inner, sides->second.outer) == std::minmax(subdomain, other);
-}
-
-// The one patch that holds the three vertices of a boundary triangle and separates its two
-// subdomains, or -1 if none or several do. At a face's cusp (Idflibs EPL22: a chamfer plane
-// between a line and an ellipse tangent to it) a triangle lying in the face has its circumcenter
-// outside the thin tip, and its dual crosses the neighbouring face instead; refinement cannot
-// take such a triangle out below min_size, and labelled by the crossing it would leave a node
-// off that face (constraints on it would miss the node).
-int patch_holding(const RestrictedDelaunay& rd, const std::array<VertexHandle, 3>& f, int subdomain, int other) {
-  const Psc& psc = rd.domain().psc();
-  const VertexInfo& first = f[0]->info();
-  std::vector<int> candidates;
-  if (first.dimension == VertexDimension::patch)
-    candidates = {first.feature};
-  else if (first.dimension == VertexDimension::crease)
-    candidates = psc.patches_of_crease(first.feature);
-  else if (first.dimension == VertexDimension::corner)
-    candidates = psc.patches_of_vertex(first.feature);
-  int found = -1;
-  for (int patch : candidates) {
-    if (!rd.vertex_on_patch(f[1], patch) || !rd.vertex_on_patch(f[2], patch) || !separates(psc, patch, subdomain, other))
-      continue;
-    if (found != -1) return -1;
-    found = patch;
-  }
-  return found;
-}
-
 }  // namespace
 
 MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtection& protection, Statistics& statistics) {
   const RegularTriangulation& tr = rd.triangulation();
   const Psc& psc = rd.domain().psc();
 
+  const OutputCells output(rd);
   // Vertices used by an output cell, numbered in insertion order.
   std::vector<VertexHandle> used;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
-    if (is_output_cell(c))
+    if (output.contains(c))
       for (int k = 0; k < 4; ++k) used.push_back(c->vertex(k));
   std::sort(used.begin(), used.end(), [](VertexHandle a, VertexHandle b) { return a->info().id < b->info().id; });
   used.erase(std::unique(used.begin(), used.end()), used.end());
@@ -92,47 +60,32 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   long interface_triangles = 0, wrong_subdomain_triangles = 0, relabelled_triangles = 0;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c) {
     if (c->info().inside && c->info().has_far_vertex) ++far_cells_inside;
-    if (!is_output_cell(c)) continue;
+    if (!output.contains(c)) continue;
     std::array<VertexHandle, 4> v = {c->vertex(0), c->vertex(1), c->vertex(2), c->vertex(3)};
     if (orientation_sign(position(v[0]), position(v[1]), position(v[2]), position(v[3])) < 0) std::swap(v[2], v[3]);
     for (VertexHandle vh : v) out.tetrahedra.push_back(index(vh));
-    const int subdomain = c->info().subdomain;
+    const int subdomain = output.subdomain(c);
     out.tetrahedron_refs.push_back(subdomain);
 
     for (int i = 0; i < 4; ++i) {
       // A facet between two subdomains: the boundary (neighbour outside) or an interface, which
       // the cell of the lower subdomain writes, so each interface triangle appears once.
       CellHandle n = c->neighbor(i);
-      int other = is_output_cell(n) ? n->info().subdomain : 0;
+      int other = output.contains(n) ? output.subdomain(n) : 0;
       if (other == subdomain || (other != 0 && other < subdomain)) continue;
       interface_triangles += other != 0;
       std::array<VertexHandle, 3> f = {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
       // Out of this cell: its own fourth vertex lies on the negative side.
       if (orientation_sign(position(f[0]), position(f[1]), position(f[2]), position(c->vertex(i))) > 0)
         std::swap(f[1], f[2]);
-      const FacetInfo& facet = c->info().facets[i];
-      int patch = facet.patch;
-      if (!facet.restricted()) {
-        ++unrestricted_boundary;
-        patch = rd.domain().closest_surface_point(CGAL::centroid(position(f[0]), position(f[1]), position(f[2]))).patch;
-      }
-      bool on_patch = true;
-      for (VertexHandle vh : f) {
-        out.triangles.push_back(index(vh));
-        on_patch = on_patch && rd.vertex_on_patch(vh, patch);
-      }
-      if (!on_patch) {
-        int holding = patch_holding(rd, f, subdomain, other);
-        if (holding != -1) {
-          patch = holding;
-          on_patch = true;
-          ++relabelled_triangles;
-        }
-      }
-      topology_violations += !on_patch;
+      for (VertexHandle vh : f) out.triangles.push_back(index(vh));
+      const TriangleLabel label = label_triangle(rd, c, i, subdomain, other);
+      unrestricted_boundary += !label.restricted;
+      relabelled_triangles += label.relabelled;
+      topology_violations += !label.on_patch;
       // The patch must separate exactly these two subdomains.
-      wrong_subdomain_triangles += !separates(psc, patch, subdomain, other);
-      out.triangle_refs.push_back(patch);
+      wrong_subdomain_triangles += !separates(psc, label.patch, subdomain, other);
+      out.triangle_refs.push_back(label.patch);
     }
   }
 
@@ -161,6 +114,8 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
   statistics.set("corners", static_cast<double>(out.corners.size()));
   statistics.set("topology_violations", static_cast<double>(topology_violations));
   statistics.set("triangles_relabelled", static_cast<double>(relabelled_triangles));
+  statistics.set("boundary_cells_added", static_cast<double>(output.added()));
+  statistics.set("boundary_cells_removed", static_cast<double>(output.removed()));
   statistics.set("boundary_facets_not_restricted", static_cast<double>(unrestricted_boundary));
   statistics.set("interface_triangles", static_cast<double>(interface_triangles));
   statistics.set("subdomain_violations", static_cast<double>(wrong_subdomain_triangles));
