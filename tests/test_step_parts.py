@@ -55,15 +55,21 @@ def test_a_chamfer_ending_in_a_cusp_keeps_its_triangles_and_nodes_on_its_own_fac
     assert "local_refinement_retries" not in stats
 
 
-def test_at_a_cusp_cells_join_the_mesh_so_that_its_boundary_keeps_to_the_faces_and_stays_closed():
-    """I22_2_5_16 has EPL22's chamfer cusps, where the boundary also passed over a crease segment
-    through a vertex 0.01 mm off the face the crease bounds; outside Delaunay cells on such spots
-    now join the mesh (fcm-tet's boundary_conformity). Whatever joins or leaves, the boundary
-    triangles are exactly the tet faces on one tet, each of their edges on two of them, and the
-    volume is the part's."""
-    shape = Part.read(f"{IDFLIBS}/I22_2_5_16.stp")
-    mesh = mesh_shape(shape, MeshParameters(max_size=shape.BoundBox.DiagonalLength / 15, element_order="1st"))
-    assert mesh.native_stats["boundary_cells_added"] > 0
+def _resistor_0805():
+    shape = Part.read(f"{IDFLIBS}/0805_SMD.stp")
+    return shape, shape.BoundBox.DiagonalLength / 15
+
+
+def test_cells_that_join_or_leave_the_mesh_for_its_faces_keep_its_boundary_closed():
+    """0805_SMD: at its marking, 2 um high, the min-size guard stops refinement before every
+    boundary triangle has its vertices on its face (61 did not); 14 outside Delaunay cells, none
+    a sliver, join the mesh there and 13 caps leave it, which leaves 7 (fcm-tet's
+    boundary_conformity). Whatever joins or leaves, the boundary triangles are exactly the tet
+    faces on one tet, each of their edges is on two of them, and the volume is the part's."""
+    shape, max_size = _resistor_0805()
+    mesh = mesh_shape(shape, MeshParameters(max_size=max_size, element_order="1st"))
+    stats = mesh.native_stats
+    assert stats["boundary_cells_added"] > 0 and stats["boundary_cells_removed"] > 0
     tets = mesh.volumes
     faces = np.sort(np.vstack([tets[:, [1, 2, 3]], tets[:, [0, 2, 3]], tets[:, [0, 1, 3]], tets[:, [0, 1, 2]]]), axis=1)
     unique, counts = np.unique(faces, axis=0, return_counts=True)
@@ -75,11 +81,7 @@ def test_at_a_cusp_cells_join_the_mesh_so_that_its_boundary_keeps_to_the_faces_a
     volumes = np.einsum("ij,ij->i", np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]),
                         corners[:, 3] - corners[:, 0]) / 6
     assert abs(volumes).sum() == pytest.approx(shape.Volume, rel=0.01)
-
-
-def _resistor_0805():
-    shape = Part.read(f"{IDFLIBS}/0805_SMD.stp")
-    return shape, shape.BoundBox.DiagonalLength / 15
+    assert mesh.quality.min_dihedral > 0
 
 
 def test_a_resistor_whose_marking_inverts_tet10_meshes_again_refined_there(doc):

@@ -4,10 +4,10 @@
 #include <array>
 #include <vector>
 
+#include "tet_quality.h"
+
 namespace fcm {
 namespace {
-
-bool is_restricted_cell(CellHandle c) { return c->info().inside && !c->info().has_far_vertex; }
 
 std::array<VertexHandle, 3> facet_vertices(CellHandle c, int i) {
   return {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
@@ -62,7 +62,7 @@ TriangleLabel label_triangle(const RestrictedDelaunay& rd, CellHandle c, int i, 
   return label;
 }
 
-OutputCells::OutputCells(const RestrictedDelaunay& rd) : rd_(rd) {
+OutputCells::OutputCells(const RestrictedDelaunay& rd, double sliver_bound) : rd_(rd), sliver_bound_(sliver_bound) {
   const RegularTriangulation& tr = rd.triangulation();
   std::vector<CellHandle> cells;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
@@ -74,7 +74,7 @@ OutputCells::OutputCells(const RestrictedDelaunay& rd) : rd_(rd) {
 
 bool OutputCells::contains(CellHandle c) const {
   if (rd_.triangulation().is_infinite(c)) return false;
-  if (is_restricted_cell(c)) return removed_.count(c->info().id) == 0;
+  if (is_mesh_cell(c)) return removed_.count(c->info().id) == 0;
   return added_.count(c->info().id) != 0;
 }
 
@@ -107,6 +107,7 @@ bool OutputCells::conforms_by_toggling(CellHandle c) {
     in.push_back(i);
   }
   if (in.size() != 2) return false;
+  if (!inside && dihedral_range(c).first < sliver_bound_) return false;
   const int s = neighbours_subdomain;
   if (inside && subdomain(c) != s) return false;  // leaving would open an interface
   // A boundary face as its inside cell writes it: c's own face, or the neighbour's across it.

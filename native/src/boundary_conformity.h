@@ -34,13 +34,13 @@ bool separates(const Psc& psc, int patch, int subdomain, int other);
 // The cells of the output mesh: the restricted cells (orthocenter inside, no far vertex), with
 // these changes, one cell at a time, each only where it removes two triangles off their patch and
 // leaves the boundary a manifold whose new triangles are on theirs:
-// - a cell outside with two faces on the boundary of cells of one subdomain joins it (Idflibs
-//   I22: the boundary passed over a crease segment, through a vertex 0.01 mm off the face the
-//   crease bounds, in a cusp of its neighbour);
+// - a cell outside with two faces on the boundary of cells of one subdomain joins it, unless it is
+//   a sliver (a dihedral angle under `sliver_bound`, the perturbation's target): on Idflibs
+//   0805 14 join, and the STEP capacitor at 1.8 fell from 4.67 to 0.42 degrees when any could;
 // - a cell inside with two faces on the boundary leaves it (a cap).
 class OutputCells {
  public:
-  explicit OutputCells(const RestrictedDelaunay& rd);
+  OutputCells(const RestrictedDelaunay& rd, double sliver_bound);
   bool contains(CellHandle c) const;
   int subdomain(CellHandle c) const;
   long added() const { return static_cast<long>(added_.size()); }
@@ -51,6 +51,7 @@ class OutputCells {
   bool edge_in_output_elsewhere(CellHandle c, int i, int j) const;
 
   const RestrictedDelaunay& rd_;
+  const double sliver_bound_;
   std::unordered_map<std::uint64_t, int> added_;  // cell id -> the subdomain it joined
   std::unordered_set<std::uint64_t> removed_;
 };

@@ -234,7 +234,7 @@ MeshResult generate_tetrahedral_mesh(const MeditMesh& surface, const MeshParamet
   stats.set("protecting_balls", static_cast<double>(protection.balls().size()));
 
   progress("output", 0, 1, "extracting tetrahedra");
-  result.volume = extract_volume_mesh(rd, protection, stats);
+  result.volume = extract_volume_mesh(rd, protection, parameters.sliver_bound, stats);
   add_quality_statistics(result.volume, stats);
   add_second_order_statistics(result.volume, domain, stats);
   for (const auto& [name, value] : stats.entries())

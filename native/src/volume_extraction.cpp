@@ -32,11 +32,12 @@ void sort_records(std::vector<int>& indices, std::vector<int>& refs) {
 
 }  // namespace
 
-MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtection& protection, Statistics& statistics) {
+MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtection& protection, double sliver_bound,
+                              Statistics& statistics) {
   const RegularTriangulation& tr = rd.triangulation();
   const Psc& psc = rd.domain().psc();
 
-  const OutputCells output(rd);
+  const OutputCells output(rd, sliver_bound);
   // Vertices used by an output cell, numbered in insertion order.
   std::vector<VertexHandle> used;
   for (auto c = tr.finite_cells_begin(); c != tr.finite_cells_end(); ++c)
