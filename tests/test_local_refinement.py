@@ -123,12 +123,14 @@ def test_a_defect_not_refined_says_why():
     assert refusal.endswith("more than max_tets = 5000; choose larger sizes or raise max_tets")
 
 
-def test_a_refined_run_has_a_time_limit_of_its_own_unless_the_users_ends_sooner():
+def test_a_refined_run_has_a_time_limit_of_its_own_unless_the_user_set_one():
     """A refined run may explode (a default min_size follows the finest spot / 50 over the whole
-    part), so it gets REFINED_RUN_TIME_FACTOR times the first run's time; a user's time_limit_s
-    that ends sooner stays."""
+    part), so it gets REFINED_RUN_TIME_FACTOR times the first run's time; a user's time_limit_s,
+    longer or shorter, holds instead (the error at the own limit says to set it to wait longer:
+    session 18's code kept the own limit under a longer user's, and Idflibs I22 stopped at 60 s
+    with time_limit_s = 1500)."""
     from freecad_mesher.app.pipeline import _with_own_time_limit
     from freecad_mesher.core.parameters import MeshParameters
     assert _with_own_time_limit(MeshParameters.from_kwargs(max_size=2.0), 300.0).time_limit_s == 300.0
-    assert _with_own_time_limit(MeshParameters.from_kwargs(max_size=2.0, time_limit_s=900), 300.0).time_limit_s == 300.0
+    assert _with_own_time_limit(MeshParameters.from_kwargs(max_size=2.0, time_limit_s=900), 300.0).time_limit_s == 900.0
     assert _with_own_time_limit(MeshParameters.from_kwargs(max_size=2.0, time_limit_s=200), 300.0).time_limit_s == 200.0

@@ -321,9 +321,10 @@ def _final_error(failure, spots, why_not, stats, inventory, min_size):
 
 
 def _with_own_time_limit(parameters, limit_s):
-    """`parameters` with time limit `limit_s` (counted from the first run), unless the user's own
-    limit ends sooner."""
-    if parameters.time_limit_s is not None and parameters.time_limit_s <= limit_s:
+    """`parameters` with time limit `limit_s` (counted from the first run), unless the user set
+    one: a user who gives time_limit_s gives the refined runs that time (the error at the own
+    limit tells them to)."""
+    if parameters.time_limit_s is not None:
         return parameters
     return dataclasses.replace(parameters, time_limit_s=limit_s)
 
