@@ -12,6 +12,7 @@ from conftest import FREECAD_SHARE, add_part
 from freecad_mesher.app.pipeline import mesh_shape
 from freecad_mesher.app.volume_mesh import TO_NATIVE_TET10
 from freecad_mesher.core.parameters import MeshParameters
+from freecad_mesher.core.quality import signed_volumes
 from freecad_mesher.core.second_order import tet10_jacobians
 
 IDFLIBS = f"{FREECAD_SHARE}/Mod/Idf/Idflibs"
@@ -77,10 +78,7 @@ def test_cells_that_join_or_leave_the_mesh_for_its_faces_keep_its_boundary_close
     assert {tuple(f) for f in unique[counts == 1].tolist()} == {tuple(f) for f in np.sort(mesh.faces, axis=1).tolist()}
     edges = np.sort(np.vstack([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [0, 2]]]), axis=1)
     assert set(np.unique(edges, axis=0, return_counts=True)[1].tolist()) == {2}
-    corners = mesh.nodes[tets]
-    volumes = np.einsum("ij,ij->i", np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]),
-                        corners[:, 3] - corners[:, 0]) / 6
-    assert abs(volumes).sum() == pytest.approx(shape.Volume, rel=0.01)
+    assert abs(signed_volumes(mesh.nodes, tets)).sum() == pytest.approx(shape.Volume, rel=0.01)
     assert mesh.quality.min_dihedral > 0
 
 

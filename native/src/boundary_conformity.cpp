@@ -9,10 +9,6 @@
 namespace fcm {
 namespace {
 
-std::array<VertexHandle, 3> facet_vertices(CellHandle c, int i) {
-  return {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
-}
-
 // The one patch that holds the three vertices and separates the two subdomains, or -1 if none
 // or several do.
 int patch_holding(const RestrictedDelaunay& rd, const std::array<VertexHandle, 3>& f, int subdomain, int other) {

@@ -96,5 +96,9 @@ using Facet = RegularTriangulation::Facet;
 
 inline Point position(VertexHandle v) { return v->point().point(); }
 inline double weight(VertexHandle v) { return v->point().weight(); }
+// The vertices of facet i of cell c (the one opposite its vertex i).
+inline std::array<VertexHandle, 3> facet_vertices(CellHandle c, int i) {
+  return {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
+}
 
 }  // namespace fcm

@@ -75,7 +75,7 @@ MeditMesh extract_volume_mesh(const RestrictedDelaunay& rd, const CreaseProtecti
       int other = output.contains(n) ? output.subdomain(n) : 0;
       if (other == subdomain || (other != 0 && other < subdomain)) continue;
       interface_triangles += other != 0;
-      std::array<VertexHandle, 3> f = {c->vertex((i + 1) % 4), c->vertex((i + 2) % 4), c->vertex((i + 3) % 4)};
+      std::array<VertexHandle, 3> f = facet_vertices(c, i);
       // Out of this cell: its own fourth vertex lies on the negative side.
       if (orientation_sign(position(f[0]), position(f[1]), position(f[2]), position(c->vertex(i))) > 0)
         std::swap(f[1], f[2]);

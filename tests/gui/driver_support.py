@@ -11,6 +11,7 @@ import os
 import threading
 import time
 import traceback
+import types
 
 from PySide import QtCore, QtGui
 
@@ -148,9 +149,9 @@ def dead_wrapper_holders():
     """What keeps each dead wrapper alive, two referrers deep: for a failing check to name the
     holder (a frame by its function and line, a dict by the type of the object owning it)."""
     def describe(o):
-        if isinstance(o, type(describe.__code__)):
+        if isinstance(o, types.CodeType):
             return f"code {o.co_name}"
-        if hasattr(o, "f_code"):
+        if isinstance(o, types.FrameType):
             return f"frame {o.f_code.co_name}:{o.f_lineno}"
         return type(o).__name__
 
